@@ -1,0 +1,58 @@
+//! The `dressing` command line: a thin front end over the `dressing` library.
+//!
+//! Every user mistake ends with one paragraph on stderr naming the file, the field and the
+//! problem, and exit status 2.
+
+mod error;
+mod load;
+mod output;
+mod problem;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::process::ExitCode;
+
+/// Matrix dressing chain, spinning top in a quadratic potential, and their spectra
+/// (Adler & Veselov).
+#[derive(Debug, Parser)]
+#[command(name = "dressing", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Integrate a chain (fbtop)/(fbx), a top (Bog2) or a satellite (Bel) from a TOML problem
+    /// file; print a summary of its invariants and optionally write the trajectory as CSV.
+    Simulate(simulate::SimulateArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match &cli.command {
+        Command::Simulate(a) => simulate::simulate(a),
+    };
+    match result {
+        Ok(text) => {
+            let mut out = std::io::stdout().lock();
+            // a closed pipe is not an error worth a panic
+            let _ = out.write_all(text.as_bytes());
+            let _ = out.flush();
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            let _ = std::io::stdout().flush();
+            eprintln!("{e}");
+            ExitCode::from(2)
+        }
+    }
+}

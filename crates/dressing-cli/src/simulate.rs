@@ -1,0 +1,353 @@
+//! `dressing simulate PROBLEM.toml`: integrate a chain, a top or a satellite.
+
+use crate::error::UserError;
+use crate::load::{self, System};
+use crate::output::{csv_num, json_num, write_atomic};
+use dressing::trajectory::{run, Method, RunSpec, Trajectory};
+use num_complex::Complex64;
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Options of `simulate` from the command line (each overrides the file's `[integrate]`).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct SimulateArgs {
+    /// The problem file (TOML).
+    pub problem: PathBuf,
+    /// Write the trajectory as CSV to this file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the summary as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Start of the interval [default: 0].
+    #[arg(long, allow_hyphen_values = true)]
+    pub x_start: Option<f64>,
+    /// End of the interval [default: 10].
+    #[arg(long, allow_hyphen_values = true)]
+    pub x_end: Option<f64>,
+    /// Integrator: dop853 (adaptive) or rk4 (fixed step) [default: dop853].
+    #[arg(long)]
+    pub method: Option<String>,
+    /// Relative tolerance of dop853 [default: 1e-12].
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of dop853 [default: 1e-14].
+    #[arg(long)]
+    pub atol: Option<f64>,
+    /// Step of rk4 [default: 1e-3].
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Spacing of output points [default: (x_end - x_start)/100].
+    #[arg(long)]
+    pub dx: Option<f64>,
+}
+
+fn spec_from(args: &SimulateArgs, prob: &load::Problem) -> Result<RunSpec, UserError> {
+    let it = &prob.integrate;
+    let file = &args.problem;
+    let x_start = args.x_start.or(it.x_start).unwrap_or(0.0);
+    let x_end = args.x_end.or(it.x_end).unwrap_or(10.0);
+    let method_name = args
+        .method
+        .clone()
+        .or(it.method.clone())
+        .unwrap_or_else(|| "dop853".into());
+    let method = match method_name.to_ascii_lowercase().as_str() {
+        "dop853" => Method::Dop853 {
+            rtol: args.rtol.or(it.rtol).unwrap_or(1e-12),
+            atol: args.atol.or(it.atol).unwrap_or(1e-14),
+        },
+        "rk4" => Method::Rk4 {
+            step: args.step.or(it.step).unwrap_or(1e-3),
+        },
+        other => {
+            let e = format!("unknown method \"{other}\"; the methods are dop853 and rk4");
+            return Err(if args.method.is_some() {
+                UserError::usage(e)
+            } else {
+                UserError::field(file, "integrate.method", e)
+            });
+        }
+    };
+    let output_step = args
+        .dx
+        .or(it.output_step)
+        .unwrap_or((x_end - x_start).abs() / 100.0);
+    let spec = RunSpec {
+        x_start,
+        x_end,
+        method,
+        output_step,
+    };
+    spec.validate().map_err(|e| {
+        use dressing::trajectory::RunSpecError as E;
+        // name the option where the offending number came from: the command line or the file
+        let (cli_given, name) = match e {
+            E::NonFinite("x_start") => (args.x_start.is_some(), "x_start"),
+            E::NonFinite(_) | E::EmptyInterval(_) => (args.x_end.is_some(), "x_end"),
+            E::Tolerance { name: "rtol", .. } => (args.rtol.is_some(), "rtol"),
+            E::Tolerance { .. } => (args.atol.is_some(), "atol"),
+            E::StepUnderflow { .. } => (args.step.is_some(), "step"),
+            E::OutputStep(_) => (args.dx.is_some(), "output_step"),
+        };
+        if cli_given {
+            let flag = match name {
+                "output_step" => "--dx".to_string(),
+                n => format!("--{}", n.replace('_', "-")),
+            };
+            UserError {
+                file: None,
+                field: Some(flag),
+                message: e.to_string(),
+            }
+        } else {
+            UserError::field(file, &format!("integrate.{name}"), e)
+        }
+    })?;
+    Ok(spec)
+}
+
+/// Run the command; returns the text for stdout, or an error paragraph (exit status 2).
+pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
+    let prob = load::load(&args.problem)?;
+    let spec = spec_from(args, &prob)?;
+    let t0 = Instant::now();
+    let (traj, kind, dim, complex) = match prob.system.clone() {
+        System::Chain(mut ch, s) => {
+            let y0 = s.pack();
+            let complex =
+                is_complex_chain(&ch.c().iter().copied().collect::<Vec<_>>(), ch.alpha(), &y0);
+            let d = ch.dim();
+            (run(&mut ch, &y0, &spec), "chain (fbtop)", d, complex)
+        }
+        System::Periodic(mut ch, fs, bs) => {
+            let y0 = ch.pack(&fs, &bs);
+            let c: Vec<Complex64> = ch.c().iter().copied().collect();
+            let complex = is_complex_chain(&c, ch.alpha(), &y0);
+            let d = ch.dim();
+            (
+                run(&mut ch, &y0, &spec),
+                "periodic chain (fbx), (perN)",
+                d,
+                complex,
+            )
+        }
+        System::Top(mut top, s) => {
+            let y0 = top.pack(&s);
+            let d = top.dim();
+            (run(&mut top, &y0, &spec), "top (Bog2)", d, false)
+        }
+        System::Satellite(mut sat, s) => {
+            let y0 = sat.pack(&s);
+            (run(&mut sat, &y0, &spec), "satellite (Bel)", 3, false)
+        }
+    };
+    let elapsed = t0.elapsed().as_secs_f64();
+    if let Some(out) = &args.out {
+        write_atomic(out, csv(&traj, complex).as_bytes())?;
+    }
+    let summary = if args.json {
+        let mut v = summary_json(&traj, kind, dim, &spec, complex, elapsed, args);
+        v["title"] = json!(prob.title);
+        serde_json::to_string(&v).expect("JSON of plain values") + "\n"
+    } else {
+        let head = prob
+            .title
+            .as_ref()
+            .map(|t| format!("{t}\n"))
+            .unwrap_or_default();
+        head + &summary_text(&traj, kind, dim, &spec, complex, elapsed, args)
+    };
+    if let Some(e) = &traj.stop {
+        let kept = match &args.out {
+            Some(p) => format!(
+                "The {} output points computed before that were written to {}.",
+                traj.xs.len(),
+                p.display()
+            ),
+            None => format!(
+                "{} output points were computed before that (use --out FILE to keep them).",
+                traj.xs.len()
+            ),
+        };
+        return Err(UserError {
+            file: Some(args.problem.clone()),
+            field: None,
+            message: format!("the integration stopped early: {e}. {kept}"),
+        })
+        .inspect_err(|_| {
+            // the summary still goes to stdout before the error paragraph
+            print!("{summary}");
+        });
+    }
+    Ok(summary)
+}
+
+fn is_complex_chain(c: &[Complex64], alpha: Complex64, y0: &[f64]) -> bool {
+    alpha.im != 0.0
+        || c.iter().any(|z| z.im != 0.0)
+        || y0.iter().skip(1).step_by(2).any(|v| *v != 0.0)
+}
+
+/// Names of the invariant columns: real systems one per invariant, complex ones re/im pairs.
+fn invariant_names(traj: &Trajectory, complex: bool) -> Vec<String> {
+    let mut v = Vec::new();
+    for i in &traj.initial {
+        if complex {
+            v.push(format!("Re {}", i.name));
+            v.push(format!("Im {}", i.name));
+        } else {
+            v.push(i.name.clone());
+        }
+    }
+    v
+}
+
+fn invariant_values(vals: &[Complex64], complex: bool) -> Vec<f64> {
+    let mut v = Vec::new();
+    for z in vals {
+        v.push(z.re);
+        if complex {
+            v.push(z.im);
+        }
+    }
+    v
+}
+
+fn csv(traj: &Trajectory, complex: bool) -> String {
+    let mut s = String::from("x");
+    for n in traj
+        .coordinate_names
+        .iter()
+        .chain(&invariant_names(traj, complex))
+    {
+        s.push(',');
+        s.push_str(n);
+    }
+    s.push('\n');
+    for ((x, y), inv) in traj.xs.iter().zip(&traj.states).zip(&traj.invariants) {
+        s.push_str(&csv_num(*x));
+        for v in y.iter().chain(&invariant_values(inv, complex)) {
+            s.push(',');
+            s.push_str(&csv_num(*v));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn method_name(spec: &RunSpec) -> String {
+    match spec.method {
+        Method::Dop853 { rtol, atol } => format!("dop853 (rtol {rtol:e}, atol {atol:e})"),
+        Method::Rk4 { step } => format!("rk4 (step {step:e})"),
+    }
+}
+
+fn summary_json(
+    traj: &Trajectory,
+    kind: &str,
+    dim: usize,
+    spec: &RunSpec,
+    complex: bool,
+    elapsed: f64,
+    args: &SimulateArgs,
+) -> serde_json::Value {
+    let nums = |v: Vec<f64>| v.into_iter().map(json_num).collect::<Vec<_>>();
+    let init: Vec<Complex64> = traj.initial.iter().map(|i| i.value).collect();
+    json!({
+        "problem": args.problem.display().to_string(),
+        "system": kind,
+        "dimension": dim,
+        "method": method_name(spec),
+        "x_start": json_num(spec.x_start),
+        "x_end": json_num(spec.x_end),
+        "x_reached": json_num(traj.x_reached),
+        "status": if traj.stop.is_some() { "stopped" } else { "completed" },
+        "stop_reason": traj.stop.as_ref().map(|e| e.to_string()),
+        "steps": traj.stats.steps,
+        "rhs_evaluations": traj.stats.rhs_evals,
+        "rejected_steps": traj.stats.rejected,
+        "output_points": traj.xs.len(),
+        "output": args.out.as_ref().map(|p| p.display().to_string()),
+        "elapsed_s": json_num(elapsed),
+        "invariants": {
+            "names": invariant_names(traj, complex),
+            "initial": nums(invariant_values(&init, complex)),
+            "final": nums(invariant_values(traj.final_invariants(), complex)),
+            "max_rel_drift": nums(
+                traj.max_drift_each.iter().flat_map(|d| if complex { vec![*d, *d] } else { vec![*d] }).collect()
+            ),
+        },
+        "max_rel_drift": json_num(traj.max_rel_drift()),
+    })
+}
+
+fn fmt_num(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.15e}")
+    } else {
+        "not finite".into()
+    }
+}
+
+fn summary_text(
+    traj: &Trajectory,
+    kind: &str,
+    dim: usize,
+    spec: &RunSpec,
+    complex: bool,
+    elapsed: f64,
+    args: &SimulateArgs,
+) -> String {
+    let mut s = String::new();
+    s += &format!("{kind}, d = {dim}, {}\n", method_name(spec));
+    s += &format!(
+        "x from {} to {}{}: {} steps, {} right-hand sides, {:.3} s\n",
+        spec.x_start,
+        traj.x_reached,
+        if traj.stop.is_some() {
+            " (stopped early)"
+        } else {
+            ""
+        },
+        traj.stats.steps,
+        traj.stats.rhs_evals,
+        elapsed
+    );
+    if let Some(p) = &args.out {
+        s += &format!(
+            "trajectory: {} points written to {}\n",
+            traj.xs.len(),
+            p.display()
+        );
+    }
+    let names = invariant_names(traj, complex);
+    let init: Vec<Complex64> = traj.initial.iter().map(|i| i.value).collect();
+    let a = invariant_values(&init, complex);
+    let b = invariant_values(traj.final_invariants(), complex);
+    let w = names
+        .iter()
+        .map(|n| n.chars().count())
+        .max()
+        .unwrap_or(9)
+        .max(9);
+    s += &format!(
+        "{:<w$}  {:>22}  {:>22}  {:>9}\n",
+        "invariant", "initial", "final", "max drift"
+    );
+    for (k, n) in names.iter().enumerate() {
+        let drift = traj.max_drift_each[if complex { k / 2 } else { k }];
+        s += &format!(
+            "{n:<w$}  {:>22}  {:>22}  {:>9.2e}\n",
+            fmt_num(a[k]),
+            fmt_num(b[k]),
+            drift
+        );
+    }
+    s += &format!(
+        "largest relative drift of any invariant: {:.2e}\n",
+        traj.max_rel_drift()
+    );
+    s
+}

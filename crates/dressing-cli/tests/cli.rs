@@ -1,0 +1,293 @@
+//! End-to-end tests of `dressing simulate`: every shipped example runs, and every user
+//! mistake ends with one paragraph naming file and field, and exit status 2.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_dressing")
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(bin())
+        .args(args)
+        .output()
+        .expect("run dressing")
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Run `simulate` on a problem text and return (status, stderr).
+fn simulate_text(text: &str, extra: &[&str]) -> (i32, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "problem.toml", text);
+    let mut args = vec!["simulate", p.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// The error contract: exit status 2, one paragraph on stderr, no panic, no NaN.
+fn assert_user_error(status: i32, stderr: &str, needles: &[&str]) {
+    assert_eq!(status, 2, "exit status, stderr: {stderr}");
+    assert!(stderr.starts_with("error: "), "stderr: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "one paragraph: {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for n in needles {
+        assert!(stderr.contains(n), "expected {n:?} in: {stderr}");
+    }
+}
+
+const CHAIN_OK: &str = r#"
+[chain]
+C = [[1, 1], [0, 1]]
+alpha = 0
+F = [["0.1+0.2i", 0.3], [-0.2, "-0.1i"]]
+B = [[0.5, "0.2-0.1i"], [0.1, -0.5]]
+[integrate]
+x_end = 0.5
+"#;
+
+#[test]
+fn every_example_runs_and_keeps_its_invariants() {
+    let dir = root().join("examples");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().and_then(|s| s.to_str()) != Some("toml") {
+            continue;
+        }
+        n += 1;
+        let tmp = tempfile::tempdir().unwrap();
+        let csv = tmp.path().join("out.csv");
+        let o = run(&[
+            "simulate",
+            p.to_str().unwrap(),
+            "--json",
+            "--out",
+            csv.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{}: {stderr}", p.display());
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+        let names = v["invariants"]["names"].as_array().unwrap();
+        assert!(!names.is_empty(), "{}", p.display());
+        assert_eq!(
+            names.len(),
+            v["invariants"]["initial"].as_array().unwrap().len()
+        );
+        assert_eq!(
+            names.len(),
+            v["invariants"]["final"].as_array().unwrap().len()
+        );
+        let drift = v["max_rel_drift"].as_f64().unwrap();
+        // DOP853 at rtol 1e-12 over these short runs: the drift is a few hundred times the
+        // tolerance at most (global error grows with the number of steps)
+        assert!(drift < 1e-8, "{}: drift {drift}", p.display());
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header[0], "x");
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(rows.len() as u64, v["output_points"].as_u64().unwrap());
+        for r in &rows {
+            assert_eq!(r.split(',').count(), header.len());
+            assert!(!r.to_lowercase().contains("nan"));
+        }
+    }
+    assert!(n >= 6, "examples found: {n}");
+}
+
+#[test]
+fn text_summary_lists_invariants() {
+    let (st, out, err) = simulate_text(CHAIN_OK, &[]);
+    assert_eq!(st, 0, "{err}");
+    assert!(out.contains("c[mu^1 lambda^1]"), "{out}");
+    assert!(out.contains("largest relative drift"), "{out}");
+}
+
+#[test]
+fn malformed_toml() {
+    let (st, _, err) = simulate_text("[chain\nC = [[1]]", &[]);
+    assert_user_error(st, &err, &["problem.toml", "not valid", "line 1"]);
+}
+
+#[test]
+fn unknown_key() {
+    let text = CHAIN_OK.replace("alpha = 0", "alpha = 0\ngamma = 3");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(st, &err, &["problem.toml", "unknown field `gamma`", "line"]);
+}
+
+#[test]
+fn non_square_matrix() {
+    let text = CHAIN_OK.replace("C = [[1, 1], [0, 1]]", "C = [[1, 1], [0]]");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(st, &err, &["`chain.C`", "square", "row 2 has 1"]);
+}
+
+#[test]
+fn mismatched_matrix_sizes() {
+    let text = CHAIN_OK.replace(
+        r#"B = [[0.5, "0.2-0.1i"], [0.1, -0.5]]"#,
+        "B = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]",
+    );
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(st, &err, &["`chain.B`", "3×3", "2×2"]);
+}
+
+#[test]
+fn non_finite_entry() {
+    let text = CHAIN_OK.replace("[-0.2, \"-0.1i\"]", "[nan, \"-0.1i\"]");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(st, &err, &["`chain.F[2][1]`", "not a finite number"]);
+    let text = CHAIN_OK.replace("[-0.2, \"-0.1i\"]", "[\"inf\", 0]");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(st, &err, &["`chain.F[2][1]`", "not a finite number"]);
+}
+
+#[test]
+fn bad_complex_string() {
+    let text = CHAIN_OK.replace("\"0.1+0.2i\"", "\"0.1+0.2k\"");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(
+        st,
+        &err,
+        &["`chain.F[1][1]`", "\"0.1+0.2k\" is not a number"],
+    );
+}
+
+#[test]
+fn c_violating_nondeg() {
+    let text = CHAIN_OK.replace("C = [[1, 1], [0, 1]]", "C = [[1, 0], [0, -1]]");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(st, &err, &["`chain.C`", "(nondeg)", "c_1", "c_2"]);
+}
+
+#[test]
+fn even_period_refused() {
+    let text = r#"
+[chain]
+period = 2
+C = [[1.0]]
+F = [[[0.1]], [[0.2]]]
+B = [[[0.0]], [[0.1]]]
+"#;
+    let (st, _, err) = simulate_text(text, &[]);
+    assert_user_error(st, &err, &["`chain.period`", "even"]);
+}
+
+const TOP_OK: &str = r#"
+[top]
+J = [1.0, 2.0, 3.0]
+Omega = [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [-1.0, -1.0, 0.0]]
+P = [[8.0, 1.0, 2.0], [1.0, 0.0, 1.0], [2.0, 1.0, -8.0]]
+[integrate]
+x_end = 0.5
+"#;
+
+#[test]
+fn top_omega_not_skew() {
+    let text = TOP_OK.replace("[-1.0, -1.0, 0.0]]", "[-1.0, 1.0, 0.0]]");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(
+        st,
+        &err,
+        &[
+            "`top.Omega`",
+            "skew-symmetric",
+            "Omega[2][3] = 1",
+            "Omega[3][2] = 1",
+        ],
+    );
+}
+
+#[test]
+fn top_p_not_symmetric() {
+    let text = TOP_OK.replace("[2.0, 1.0, -8.0]]", "[2.5, 1.0, -8.0]]");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(
+        st,
+        &err,
+        &["`top.P`", "symmetric", "P[1][3] = 2", "P[3][1] = 2.5"],
+    );
+}
+
+#[test]
+fn rk4_step_underflow() {
+    let (st, _, err) = simulate_text(TOP_OK, &["--method", "rk4", "--step", "1e-300"]);
+    assert_user_error(st, &err, &["step h = 1e-300 underflows"]);
+}
+
+#[test]
+fn unknown_method() {
+    let (st, _, err) = simulate_text(TOP_OK, &["--method", "euler"]);
+    assert_user_error(st, &err, &["unknown method \"euler\""]);
+}
+
+#[test]
+fn missing_file() {
+    let o = run(&["simulate", "/nonexistent/problem.toml"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_user_error(
+        o.status.code().unwrap(),
+        &err,
+        &["/nonexistent/problem.toml", "cannot read"],
+    );
+}
+
+/// A 2×2 α ≠ 0 chain whose solution has a double pole on the real line (Painlevé IV type, at
+/// the x given by the mpmath script `tests/data/pole.py`);
+/// the run stops there, says where, and writes the rows computed before.
+#[test]
+fn blow_up_stops_and_keeps_the_trajectory() {
+    let text = BLOWUP;
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "pole.toml", text);
+    let csv = dir.path().join("pole.csv");
+    let o = run(&[
+        "simulate",
+        p.to_str().unwrap(),
+        "--out",
+        csv.to_str().unwrap(),
+        "--json",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_user_error(
+        o.status.code().unwrap(),
+        &err,
+        &["pole.toml", "stopped early", "x = ", "written to"],
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&o.stdout).expect("summary JSON still printed");
+    assert_eq!(v["status"], "stopped");
+    let x_reached = v["x_reached"].as_f64().unwrap();
+    // the run stops where the max-norm passes 1e14; for this double pole (|y| ~ 7/(x_p − x)²) that
+    // is ~3e-7 before x_p, and the mpmath reference is good to ~1e-8
+    assert!(
+        (x_reached - BLOWUP_POLE).abs() < 1e-5,
+        "x_reached {x_reached} vs pole {BLOWUP_POLE}"
+    );
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
+    assert!(rows > 10, "rows kept: {rows}");
+}
+
+/// See `blow_up_stops_and_keeps_the_trajectory`.
+const BLOWUP: &str = include_str!("data/pole.toml");
+const BLOWUP_POLE: f64 = include!("data/pole_x.txt");

@@ -1,0 +1,349 @@
+//! Lax data of the chain and the top: the Lax matrix (lax), the spectral-curve polynomial
+//! (specC), and the first integrals.
+//!
+//! For the period-one chain (fbtop), `𝓛(μ) = μ²C² − μ(CF + FC) − B` and `𝓐 = F − μC` satisfy
+//! `𝓛' = [𝓛, 𝓐] − 2μαC` (PQfb, with the sign of ERRATA item 10). The spectral curve (specC) is
+//! `det(𝓛(μ) + λI) = 0`; as a polynomial it is `Σ c_ab μ^a λ^b` with `a ≤ 2(d − b)`, and the
+//! top coefficients `c_{2(d−b), b}` (including `c_{0,d} = 1`) depend on C only.
+//!
+//! **Which quantities are invariant.**
+//! - α = 0: every coefficient `c_ab` (𝓛 evolves by conjugation), and the linear integrals
+//!   `tr(C^k F)`.
+//! - any α: `B' = [B, F]` is isospectral, so the coefficients `c_{0,b}` (the characteristic
+//!   polynomial of B) are invariant; and from (fbtop), `tr(C^k F') = α tr(C^k)` for every
+//!   integer k, so `tr(C^k F) − αx tr(C^k)` is invariant (k = 0: `tr F − αd·x`, which is the
+//!   paper's `tr F − 2αx` for d = 2; k = 1: `tr CF − αx tr C`). The other coefficients
+//!   change: `d/dx det(𝓛 + λ) = −2αμ tr(adj(𝓛 + λ) C)`; in particular `c_{1,d−1} = −2 tr CF`
+//!   and `c_{2d−1,0} = −2 det(C²) tr(C⁻¹F)` grow linearly in x.
+//! - the top (Bog2), via (redtop): the Hamiltonian `H = ½ tr MΩ − tr PJ`, the Casimirs
+//!   `tr P^k`, and the coefficients `c_ab`; those with odd a vanish identically (for the top
+//!   `det 𝓛(−μ) = det 𝓛(μ)ᵀ`) and are not listed.
+//!
+//! **Relative drift.** Each [`Invariant`] carries a `scale`: the size of the terms whose sum
+//! forms it (for curve coefficients, the Cauchy bound `max|det| / (r_μ^a r_λ^b)` on the
+//! interpolation torus). The drift of an invariant is `|I(x) − I(x₀)| / |I(x₀)|`, except when
+//! `|I(x₀)|` is below `1e-13 · scale`, that is zero to round-off, when it is measured against
+//! the scale.
+
+use crate::chain::ChainState;
+use crate::linalg::CMat;
+use crate::satellite::{Satellite, SatelliteState};
+use crate::top::{Top, TopState};
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// The Lax matrix (lax) `𝓛(μ) = μ²C² − μ(CF + FC) − B`, stored by its three coefficients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaxMatrix {
+    /// `C²`, the coefficient of μ².
+    pub c2: CMat,
+    /// `−(CF + FC)`, the coefficient of μ.
+    pub c1: CMat,
+    /// `−B`, the constant term.
+    pub c0: CMat,
+}
+
+impl LaxMatrix {
+    /// Build 𝓛(μ) of (lax) from C, F and B.
+    pub fn new(c: &CMat, f: &CMat, b: &CMat) -> Self {
+        LaxMatrix {
+            c2: c * c,
+            c1: -(c * f + f * c),
+            c0: -b.clone(),
+        }
+    }
+
+    /// Dimension d.
+    pub fn dim(&self) -> usize {
+        self.c2.nrows()
+    }
+
+    /// 𝓛(μ).
+    pub fn eval(&self, mu: Complex64) -> CMat {
+        &self.c2 * (mu * mu) + &self.c1 * mu + &self.c0
+    }
+}
+
+/// The polynomial `det(𝓛(μ) + λI)` of the spectral curve (specC), with exact degrees:
+/// degree 2d in μ and d in λ, and `c_ab = 0` for `a > 2(d − b)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectralCurve {
+    d: usize,
+    /// `coeffs[b][a]` is the coefficient of `μ^a λ^b`, `a ≤ 2(d − b)`.
+    coeffs: Vec<Vec<Complex64>>,
+    bound: f64,
+    r_mu: f64,
+    r_lambda: f64,
+}
+
+impl SpectralCurve {
+    /// Compute the coefficients by evaluating the determinant on a torus of
+    /// (2d+1)×(d+1) points `μ = r_μ e^{2πi p/(2d+1)}`, `λ = r_λ e^{2πi q/(d+1)}` and
+    /// inverting the discrete Fourier transform; exact for these degrees up to round-off.
+    /// The radii are set from the sizes of C², CF + FC and B so that the terms of the
+    /// polynomial are of comparable size on the torus.
+    pub fn new(l: &LaxMatrix) -> Self {
+        let d = l.dim();
+        let n2 = l.c2.norm().max(f64::MIN_POSITIVE);
+        let n1 = l.c1.norm();
+        let n0 = l.c0.norm();
+        // λ-scale: the larger of ‖B‖ and the λ at which the μ-terms balance; μ-scale from
+        // μ²‖C²‖ ~ λ. Both fall back to 1 for a zero matrix.
+        let r_lambda = n0.max(n1 * n1 / (4.0 * n2));
+        let r_lambda = if r_lambda.is_finite() && r_lambda > 1e-150 {
+            r_lambda
+        } else {
+            1.0
+        };
+        let r_mu = (r_lambda / n2).sqrt();
+        let r_mu = if r_mu.is_finite() && r_mu > 1e-150 {
+            r_mu
+        } else {
+            1.0
+        };
+        let nm = 2 * d + 1;
+        let nl = d + 1;
+        let mut vals = vec![vec![Complex64::new(0.0, 0.0); nl]; nm];
+        let mut bound = 0.0f64;
+        for (p, row) in vals.iter_mut().enumerate() {
+            let mu = Complex64::from_polar(r_mu, 2.0 * PI * p as f64 / nm as f64);
+            let lm = l.eval(mu);
+            for (q, v) in row.iter_mut().enumerate() {
+                let lambda = Complex64::from_polar(r_lambda, 2.0 * PI * q as f64 / nl as f64);
+                let mut m = lm.clone();
+                for i in 0..d {
+                    m[(i, i)] += lambda;
+                }
+                *v = m.determinant();
+                bound = bound.max(v.norm());
+            }
+        }
+        let mut coeffs = vec![Vec::new(); nl];
+        for (b, cb) in coeffs.iter_mut().enumerate() {
+            for a in 0..=2 * (d - b) {
+                let mut s = Complex64::new(0.0, 0.0);
+                for (p, row) in vals.iter().enumerate() {
+                    for (q, v) in row.iter().enumerate() {
+                        let phase =
+                            -2.0 * PI * ((p * a) as f64 / nm as f64 + (q * b) as f64 / nl as f64);
+                        s += v * Complex64::from_polar(1.0, phase);
+                    }
+                }
+                let scale = (nm * nl) as f64 * r_mu.powi(a as i32) * r_lambda.powi(b as i32);
+                cb.push(s / scale);
+            }
+        }
+        SpectralCurve {
+            d,
+            coeffs,
+            bound,
+            r_mu,
+            r_lambda,
+        }
+    }
+
+    /// The curve of the chain state (F, B) with matrix C.
+    pub fn of_chain(c: &CMat, s: &ChainState) -> Self {
+        Self::new(&LaxMatrix::new(c, &s.f, &s.b))
+    }
+
+    /// Dimension d.
+    pub fn dim(&self) -> usize {
+        self.d
+    }
+
+    /// The coefficient of `μ^a λ^b` (zero outside the support `a ≤ 2(d − b)`).
+    pub fn coeff(&self, a: usize, b: usize) -> Complex64 {
+        if b > self.d || a > 2 * (self.d - b) {
+            Complex64::new(0.0, 0.0)
+        } else {
+            self.coeffs[b][a]
+        }
+    }
+
+    /// The Cauchy bound `max|det| / (r_μ^a r_λ^b)` for the coefficient of `μ^a λ^b`: the scale
+    /// of its round-off.
+    pub fn coeff_scale(&self, a: usize, b: usize) -> f64 {
+        self.bound / (self.r_mu.powi(a as i32) * self.r_lambda.powi(b as i32))
+    }
+
+    /// Whether `c_ab` depends on C only (`a = 2(d − b)`).
+    pub fn depends_on_c_only(&self, a: usize, b: usize) -> bool {
+        a == 2 * (self.d - b)
+    }
+
+    /// Evaluate the polynomial at (μ, λ).
+    pub fn eval(&self, mu: Complex64, lambda: Complex64) -> Complex64 {
+        let mut s = Complex64::new(0.0, 0.0);
+        let mut lb = Complex64::new(1.0, 0.0);
+        for cb in &self.coeffs {
+            let mut t = Complex64::new(0.0, 0.0);
+            for c in cb.iter().rev() {
+                t = t * mu + c;
+            }
+            s += t * lb;
+            lb *= lambda;
+        }
+        s
+    }
+}
+
+/// A named first integral with its value and the scale of its round-off.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Invariant {
+    /// Name, e.g. `"tr(C F) - alpha*x*tr(C)"` or `"c[mu^2 lambda^1]"`.
+    pub name: String,
+    /// Value (complex for the chain, real for the top and satellite).
+    pub value: Complex64,
+    /// Size of the terms whose sum forms the value.
+    pub scale: f64,
+}
+
+impl Invariant {
+    fn new(name: impl Into<String>, value: Complex64, scale: f64) -> Self {
+        Invariant {
+            name: name.into(),
+            value,
+            scale,
+        }
+    }
+
+    /// The denominator of the relative drift: `|value|`, or `scale` when the value is zero to
+    /// round-off (below `1e-13 · scale`); 1 if both vanish.
+    pub fn drift_denominator(&self) -> f64 {
+        let v = self.value.norm();
+        let den = if v > 1e-13 * self.scale {
+            v
+        } else {
+            self.scale
+        };
+        if den > 0.0 && den.is_finite() {
+            den
+        } else {
+            1.0
+        }
+    }
+
+    /// Relative change from this (initial) value to `now` (see the module docs).
+    pub fn rel_change(&self, now: Complex64) -> f64 {
+        (now - self.value).norm() / self.drift_denominator()
+    }
+}
+
+fn curve_name(a: usize, b: usize) -> String {
+    format!("c[mu^{a} lambda^{b}]")
+}
+
+/// Largest dimension for which the spectral-curve coefficients are listed among the
+/// invariants by default ((2d+1)(d+1) determinants per evaluation).
+pub const CURVE_MAX_DIM: usize = 8;
+
+/// First integrals of the chain (fbtop) at the point x (see the module docs for which hold):
+/// the linear integrals `tr(C^k F) − αx tr(C^k)` (k = 0..d−1), and the curve coefficients —
+/// all state-dependent ones when α = 0, those of μ⁰ (spec B) otherwise — if `with_curve`.
+pub fn chain_invariants(
+    c: &CMat,
+    alpha: Complex64,
+    x: f64,
+    s: &ChainState,
+    with_curve: bool,
+) -> Vec<Invariant> {
+    let d = c.nrows();
+    let mut out = Vec::new();
+    let mut ck = CMat::identity(d, d);
+    for k in 0..d {
+        let t = (&ck * &s.f).trace();
+        let trc = ck.trace();
+        let shift = alpha * x * trc;
+        let name = match k {
+            0 => "tr(F) - alpha*d*x".to_string(),
+            1 => "tr(C F) - alpha*x*tr(C)".to_string(),
+            _ => format!("tr(C^{k} F) - alpha*x*tr(C^{k})"),
+        };
+        out.push(Invariant::new(
+            name,
+            t - shift,
+            ck.norm() * s.f.norm() + shift.norm(),
+        ));
+        ck = &ck * c;
+    }
+    if with_curve {
+        let curve = SpectralCurve::of_chain(c, s);
+        let zero_alpha = alpha == Complex64::new(0.0, 0.0);
+        for b in 0..d {
+            for a in 0..2 * (d - b) {
+                if zero_alpha || a == 0 {
+                    out.push(Invariant::new(
+                        curve_name(a, b),
+                        curve.coeff(a, b),
+                        curve.coeff_scale(a, b),
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// First integrals of the top (Bog2): H, the Casimirs `tr P^k`, and, if `with_curve`, the
+/// nonzero state-dependent curve coefficients `c_ab` with a > 0 even (via (redtop));
+/// also the orthogonality defect ‖gᵀg − I‖ when the frame is carried (value 0 ideally).
+pub fn top_invariants(top: &Top, s: &TopState, with_curve: bool) -> Vec<Invariant> {
+    let d = top.dim();
+    let mut out = vec![Invariant::new(
+        "H",
+        Complex64::new(top.hamiltonian(s), 0.0),
+        top.hamiltonian_scale(s),
+    )];
+    let pn = s.p.norm();
+    for (k, v) in top.casimirs(s).into_iter().enumerate() {
+        out.push(Invariant::new(
+            format!("tr(P^{})", k + 1),
+            Complex64::new(v, 0.0),
+            pn.powi(k as i32 + 1),
+        ));
+    }
+    if with_curve {
+        let (c, cs) = top.to_chain(s);
+        let curve = SpectralCurve::of_chain(&c, &cs);
+        for b in 0..d {
+            for a in (2..2 * (d - b)).step_by(2) {
+                let v = curve.coeff(a, b);
+                // real for the top: the imaginary part is round-off
+                out.push(Invariant::new(
+                    curve_name(a, b),
+                    Complex64::new(v.re, 0.0),
+                    curve.coeff_scale(a, b),
+                ));
+            }
+        }
+    }
+    if let Some(g) = &s.g {
+        out.push(Invariant::new(
+            "|g^T g - I|",
+            Complex64::new(Top::frame_defect(g), 0.0),
+            1.0,
+        ));
+    }
+    out
+}
+
+/// First integrals of the satellite (Bel): `|p_a|²` for each point mass, then those of its
+/// matrix form (Bog2) (see [`top_invariants`]).
+pub fn satellite_invariants(
+    sat: &Satellite,
+    s: &SatelliteState,
+    with_curve: bool,
+) -> Vec<Invariant> {
+    let mut out: Vec<Invariant> =
+        s.p.iter()
+            .enumerate()
+            .map(|(a, p)| {
+                let v = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+                Invariant::new(format!("|p_{}|^2", a + 1), Complex64::new(v, 0.0), v)
+            })
+            .collect();
+    let (top, ts) = sat.to_top(s);
+    out.extend(top_invariants(&top, &ts, with_curve));
+    out
+}

@@ -1,0 +1,1070 @@
+//! The explicit Runge–Kutta method DOP853 (Dormand & Prince, order 8) with adaptive step
+//! size control, Hairer's 7th-order dense output and event location.
+//!
+//! The algorithm follows E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary
+//! Differential Equations I* (2nd ed., Springer 1993), Sections II.4–II.6, and the
+//! structure of Hairer's Fortran code `dop853.f`:
+//!
+//! - error estimate: the 5th-order error `err5` (weights `ER`) combined with the 3rd-order
+//!   one `err3` (weights `B − BHH`) as `err = |h| err5² / sqrt(n (err5² + 0.01 err3²))`, all
+//!   measured in the scaled norm with `sk = atol + rtol max(|y|, |y_new|)`;
+//! - step size: `h_new = h / clamp(err^(1/8) / 0.9, 1/6, 1/0.333)`, no growth right
+//!   after a rejection, `|h| ≤ h_max`;
+//! - initial step: Hairer's `hinit` (an explicit Euler trial step);
+//! - dense output: `contd8`, the continuous extension of order 7 using three extra stages.
+//!
+//! Stiffness detection is not implemented. A trial step that produces non-finite values is
+//! rejected and retried with a ten times smaller step; if that leads to an underflowing
+//! step size, [`OdeError::NonFinite`] is returned.
+
+mod coef;
+
+use coef::{A, B, BHH, C, D, D_STAGES, ER};
+
+use super::{
+    all_finite, check_common, max_norm, Control, Direction, Event, EventHit, OdeError, OdeSystem,
+    Outcome, Stats, StopReason, DEFAULT_BLOWUP_NORM,
+};
+
+/// Number of stages including the FSAL stage and the three dense-output stages.
+const N_STAGES: usize = 16;
+/// Index of the stage `f(x + h, y_new)`.
+const FSAL: usize = 12;
+/// Number of dense-output coefficient vectors.
+const N_CONT: usize = 8;
+
+/// Options of [`Dop853`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dop853Options {
+    /// Relative tolerance (must be ≥ 10 ε ≈ 2.2e-15 and finite).
+    pub rtol: f64,
+    /// Absolute tolerance (must be ≥ 0 and finite).
+    pub atol: f64,
+    /// Magnitude of the first trial step; `None`: Hairer's `hinit` estimate.
+    pub h_init: Option<f64>,
+    /// Largest step magnitude; `None`: the length of the interval.
+    pub h_max: Option<f64>,
+    /// Largest number of attempted (accepted and rejected) steps.
+    pub max_steps: usize,
+    /// The run fails with [`OdeError::BlowUp`] when the max-norm of `y` exceeds this
+    /// (use `f64::INFINITY` to disable).
+    pub blowup_norm: f64,
+}
+
+impl Default for Dop853Options {
+    /// `rtol = 1e-10`, `atol = 1e-12`, `h_init = None`, `h_max = None`,
+    /// `max_steps = 10_000_000`, `blowup_norm = 1e14`.
+    fn default() -> Self {
+        Dop853Options {
+            rtol: 1e-10,
+            atol: 1e-12,
+            h_init: None,
+            h_max: None,
+            max_steps: 10_000_000,
+            blowup_norm: DEFAULT_BLOWUP_NORM,
+        }
+    }
+}
+
+impl Dop853Options {
+    /// Checks the options, returning [`OdeError::InvalidOption`] for the first bad one.
+    pub fn validate(&self) -> Result<(), OdeError> {
+        let bad = |s: String| Err(OdeError::InvalidOption(s));
+        if !(self.rtol.is_finite() && self.rtol >= 10.0 * f64::EPSILON) {
+            return bad(format!(
+                "rtol = {} must be finite and at least 10 eps = {:e}",
+                self.rtol,
+                10.0 * f64::EPSILON
+            ));
+        }
+        if !(self.atol.is_finite() && self.atol >= 0.0) {
+            return bad(format!(
+                "atol = {} must be finite and non-negative",
+                self.atol
+            ));
+        }
+        if let Some(h) = self.h_init {
+            if !(h.is_finite() && h > 0.0) {
+                return bad(format!(
+                    "h_init = {h} must be finite and positive (it is a magnitude)"
+                ));
+            }
+        }
+        if let Some(h) = self.h_max {
+            if h.is_nan() || h <= 0.0 {
+                return bad(format!("h_max = {h} must be positive"));
+            }
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps must be positive".to_string());
+        }
+        if self.blowup_norm.is_nan() || self.blowup_norm <= 0.0 {
+            return bad(format!(
+                "blowup_norm = {} must be positive",
+                self.blowup_norm
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// How the steps are chosen.
+#[derive(Debug, Clone, Copy)]
+enum Mode {
+    Adaptive,
+    Fixed(usize),
+}
+
+/// What the step post-processing decided.
+enum StepEnd {
+    Continue,
+    /// Stop at this `x`; the state is in `Dop853::y_evt`.
+    Stop(StopReason, f64),
+}
+
+/// The DOP853 integrator: options plus preallocated work vectors (stages, dense-output
+/// coefficients), so that no allocation happens per step (except for recorded event hits).
+#[derive(Debug, Clone)]
+pub struct Dop853 {
+    opts: Dop853Options,
+    n: usize,
+    /// Stage derivatives, stage `s` at `k[s n .. (s + 1) n]`.
+    k: Vec<f64>,
+    y: Vec<f64>,
+    y_new: Vec<f64>,
+    y_stage: Vec<f64>,
+    /// Dense-output coefficients, vector `r` at `cont[r n .. (r + 1) n]`.
+    cont: Vec<f64>,
+    /// Interpolated state for events, and the final state of a stopped run.
+    y_evt: Vec<f64>,
+    g_old: Vec<f64>,
+    g_new: Vec<f64>,
+    found: Vec<(f64, usize)>,
+}
+
+impl Dop853 {
+    /// A new integrator with these options (they are validated by each `solve`).
+    pub fn new(opts: Dop853Options) -> Self {
+        Dop853 {
+            opts,
+            n: 0,
+            k: Vec::new(),
+            y: Vec::new(),
+            y_new: Vec::new(),
+            y_stage: Vec::new(),
+            cont: Vec::new(),
+            y_evt: Vec::new(),
+            g_old: Vec::new(),
+            g_new: Vec::new(),
+            found: Vec::new(),
+        }
+    }
+
+    /// The options.
+    pub fn options(&self) -> &Dop853Options {
+        &self.opts
+    }
+
+    /// Replaces the options.
+    pub fn set_options(&mut self, opts: Dop853Options) {
+        self.opts = opts;
+    }
+
+    /// Integrate from `x0` to `x_end` (forwards or backwards), calling `observer` after every
+    /// accepted step with that step's dense output.
+    ///
+    /// Events: after each accepted step, every event function is evaluated at the step end;
+    /// a sign change (in the event's [`Direction`]) is located on the interpolant. The hits
+    /// of a step are recorded in `x` order; at the first terminal one the step is truncated
+    /// there (the observer sees a [`DenseStep`] ending at the event) and the run stops with
+    /// [`StopReason::Event`]. Roots exactly at `x0` are not reported.
+    ///
+    /// Errors: invalid options or input ([`OdeError::InvalidOption`]); a non-finite
+    /// right-hand side ([`OdeError::NonFinite`]); step size underflow, blow-up and too many
+    /// steps. Every accepted step is passed to the observer before an error is returned.
+    pub fn solve<S: OdeSystem, O: FnMut(&DenseStep) -> Control>(
+        &mut self,
+        sys: &mut S,
+        x0: f64,
+        y0: &[f64],
+        x_end: f64,
+        events: &mut [Event],
+        observer: O,
+    ) -> Result<Outcome, OdeError> {
+        self.run(sys, x0, y0, x_end, events, observer, Mode::Adaptive)
+    }
+
+    /// Like [`Dop853::solve`] but with `n_steps` equal steps and no error control (the
+    /// tolerances are ignored): for convergence studies, or where a step sequence must be
+    /// reproducible. Dense output, events and the error checks work as in `solve`; a
+    /// non-finite trial step gives [`OdeError::NonFinite`] at once, and a step so small that
+    /// `x + h == x` gives [`OdeError::StepSizeUnderflow`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_fixed<S: OdeSystem, O: FnMut(&DenseStep) -> Control>(
+        &mut self,
+        sys: &mut S,
+        x0: f64,
+        y0: &[f64],
+        x_end: f64,
+        n_steps: usize,
+        events: &mut [Event],
+        observer: O,
+    ) -> Result<Outcome, OdeError> {
+        if n_steps == 0 {
+            return Err(OdeError::InvalidOption(
+                "n_steps must be positive".to_string(),
+            ));
+        }
+        self.run(sys, x0, y0, x_end, events, observer, Mode::Fixed(n_steps))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn run<S: OdeSystem, O: FnMut(&DenseStep) -> Control>(
+        &mut self,
+        sys: &mut S,
+        x0: f64,
+        y0: &[f64],
+        x_end: f64,
+        events: &mut [Event],
+        mut observer: O,
+        mode: Mode,
+    ) -> Result<Outcome, OdeError> {
+        self.opts.validate()?;
+        let n = sys.dim();
+        check_common(n, x0, y0, x_end, self.opts.blowup_norm)?;
+        self.allocate(n, events.len());
+        self.y.copy_from_slice(y0);
+        let mut stats = Stats::default();
+        let mut hits = Vec::new();
+        if x_end == x0 {
+            return Ok(Outcome {
+                x: x0,
+                y: y0.to_vec(),
+                stats,
+                reason: StopReason::Reached,
+                events: hits,
+            });
+        }
+        let dir = (x_end - x0).signum();
+
+        sys.rhs(x0, &self.y, &mut self.k[..n]);
+        stats.n_rhs += 1;
+        if !all_finite(&self.k[..n]) {
+            return Err(OdeError::NonFinite { x: x0 });
+        }
+        for (g, ev) in self.g_old.iter_mut().zip(events.iter_mut()) {
+            *g = (ev.g)(x0, y0);
+        }
+
+        let mut x = x0;
+        match mode {
+            Mode::Fixed(n_steps) => {
+                for i in 0..n_steps {
+                    let x_new = if i + 1 == n_steps {
+                        x_end
+                    } else {
+                        x0 + (x_end - x0) * ((i + 1) as f64 / n_steps as f64)
+                    };
+                    let h = x_new - x;
+                    if h == 0.0 || x + h == x {
+                        return Err(OdeError::StepSizeUnderflow { x, h });
+                    }
+                    if !self.stages(sys, x, h, x_new, &mut stats)
+                        || !self.finish_step(sys, x, h, x_new, &mut stats)
+                    {
+                        return Err(OdeError::NonFinite { x });
+                    }
+                    stats.n_accepted += 1;
+                    let end = self.after_step(x, h, x_new, events, &mut observer, &mut hits);
+                    x = self.advance(x_new);
+                    if let StepEnd::Stop(reason, xs) = end {
+                        return Ok(self.outcome(xs, stats, reason, hits));
+                    }
+                    self.check_blowup(x)?;
+                }
+                Ok(self.outcome(x, stats, StopReason::Reached, hits))
+            }
+            Mode::Adaptive => {
+                // Step size control constants of dop853.f (SAFE, FAC1, FAC2; BETA = 0).
+                const SAFE: f64 = 0.9;
+                const FACC1: f64 = 1.0 / 0.333;
+                const FACC2: f64 = 1.0 / 6.0;
+                const EXPO1: f64 = 1.0 / 8.0;
+                let h_max = self
+                    .opts
+                    .h_max
+                    .unwrap_or(f64::INFINITY)
+                    .min((x_end - x0).abs());
+                let mut h = match self.opts.h_init {
+                    Some(h) => h.min(h_max),
+                    None => self.hinit(sys, x0, dir, h_max, &mut stats),
+                } * dir;
+                let mut reject = false;
+                let mut nonfinite = false;
+                let mut attempts = 0usize;
+                loop {
+                    if attempts >= self.opts.max_steps {
+                        return Err(OdeError::TooManySteps {
+                            x,
+                            max_steps: self.opts.max_steps,
+                        });
+                    }
+                    if 0.1 * h.abs() <= x.abs() * f64::EPSILON || x + h == x {
+                        return Err(if nonfinite {
+                            OdeError::NonFinite { x }
+                        } else {
+                            OdeError::StepSizeUnderflow { x, h }
+                        });
+                    }
+                    let mut last = false;
+                    if (x + 1.01 * h - x_end) * dir > 0.0 {
+                        h = x_end - x;
+                        last = true;
+                    }
+                    let x_new = if last { x_end } else { x + h };
+                    attempts += 1;
+                    let err = if self.stages(sys, x, h, x_new, &mut stats) {
+                        self.error_norm(h)
+                    } else {
+                        f64::NAN
+                    };
+                    if !err.is_finite() {
+                        nonfinite = true;
+                        reject = true;
+                        stats.n_rejected += 1;
+                        h *= 0.1;
+                        continue;
+                    }
+                    let fac11 = err.powf(EXPO1);
+                    if err <= 1.0 {
+                        if !self.finish_step(sys, x, h, x_new, &mut stats) {
+                            nonfinite = true;
+                            reject = true;
+                            stats.n_rejected += 1;
+                            h *= 0.1;
+                            continue;
+                        }
+                        nonfinite = false;
+                        stats.n_accepted += 1;
+                        let end = self.after_step(x, h, x_new, events, &mut observer, &mut hits);
+                        x = self.advance(x_new);
+                        if let StepEnd::Stop(reason, xs) = end {
+                            return Ok(self.outcome(xs, stats, reason, hits));
+                        }
+                        self.check_blowup(x)?;
+                        if last {
+                            return Ok(self.outcome(x, stats, StopReason::Reached, hits));
+                        }
+                        let fac = FACC2.max(FACC1.min(fac11 / SAFE));
+                        let mut h_new = (h / fac).abs().min(h_max);
+                        if reject {
+                            h_new = h_new.min(h.abs());
+                        }
+                        reject = false;
+                        h = h_new * dir;
+                    } else {
+                        h /= FACC1.min(fac11 / SAFE);
+                        reject = true;
+                        stats.n_rejected += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    fn allocate(&mut self, n: usize, n_events: usize) {
+        self.n = n;
+        self.k.resize(N_STAGES * n, 0.0);
+        self.y.resize(n, 0.0);
+        self.y_new.resize(n, 0.0);
+        self.y_stage.resize(n, 0.0);
+        self.cont.resize(N_CONT * n, 0.0);
+        self.y_evt.resize(n, 0.0);
+        self.g_old.resize(n_events, 0.0);
+        self.g_new.resize(n_events, 0.0);
+        self.found.clear();
+    }
+
+    fn outcome(&self, x: f64, stats: Stats, reason: StopReason, events: Vec<EventHit>) -> Outcome {
+        let y = match reason {
+            StopReason::Reached => self.y.clone(),
+            _ => self.y_evt.clone(),
+        };
+        Outcome {
+            x,
+            y,
+            stats,
+            reason,
+            events,
+        }
+    }
+
+    /// Moves the accepted step's end into the current state; returns the new `x`.
+    fn advance(&mut self, x_new: f64) -> f64 {
+        let n = self.n;
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        self.k.copy_within(FSAL * n..(FSAL + 1) * n, 0);
+        std::mem::swap(&mut self.g_old, &mut self.g_new);
+        x_new
+    }
+
+    fn check_blowup(&self, x: f64) -> Result<(), OdeError> {
+        let norm = max_norm(&self.y);
+        if norm > self.opts.blowup_norm {
+            return Err(OdeError::BlowUp {
+                x,
+                norm,
+                limit: self.opts.blowup_norm,
+            });
+        }
+        Ok(())
+    }
+
+    /// Computes stage `s` from stages `0..s`.
+    fn stage<S: OdeSystem>(&mut self, sys: &mut S, s: usize, x: f64, h: f64, x_new: f64) {
+        let n = self.n;
+        for i in 0..n {
+            let mut acc = 0.0;
+            for &(j, a) in A[s] {
+                acc += a * self.k[j * n + i];
+            }
+            self.y_stage[i] = self.y[i] + h * acc;
+        }
+        let xs = if C[s] == 1.0 { x_new } else { x + C[s] * h };
+        sys.rhs(xs, &self.y_stage, &mut self.k[s * n..(s + 1) * n]);
+    }
+
+    /// Stages 1..=11 and `y_new`; returns whether `y_new` is finite.
+    fn stages<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        x: f64,
+        h: f64,
+        x_new: f64,
+        stats: &mut Stats,
+    ) -> bool {
+        for s in 1..FSAL {
+            self.stage(sys, s, x, h, x_new);
+        }
+        stats.n_rhs += FSAL - 1;
+        let n = self.n;
+        for i in 0..n {
+            let mut acc = 0.0;
+            for &(j, b) in &B {
+                acc += b * self.k[j * n + i];
+            }
+            self.y_new[i] = self.y[i] + h * acc;
+        }
+        all_finite(&self.y_new)
+    }
+
+    /// Hairer's error norm of the step just computed (≤ 1: accept); NaN or ∞ if something
+    /// is not finite.
+    fn error_norm(&self, h: f64) -> f64 {
+        let n = self.n;
+        let (rtol, atol) = (self.opts.rtol, self.opts.atol);
+        let mut err5 = 0.0;
+        let mut err3 = 0.0;
+        for i in 0..n {
+            let mut sk = atol + rtol * self.y[i].abs().max(self.y_new[i].abs());
+            if !(sk > 0.0) {
+                sk = f64::MIN_POSITIVE;
+            }
+            let mut e3 = 0.0;
+            for &(j, b) in &B {
+                e3 += b * self.k[j * n + i];
+            }
+            for &(j, b) in &BHH {
+                e3 -= b * self.k[j * n + i];
+            }
+            let mut e5 = 0.0;
+            for &(j, e) in &ER {
+                e5 += e * self.k[j * n + i];
+            }
+            err3 += (e3 / sk) * (e3 / sk);
+            err5 += (e5 / sk) * (e5 / sk);
+        }
+        let mut deno = err5 + 0.01 * err3;
+        if deno <= 0.0 {
+            deno = 1.0;
+        }
+        h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt()
+    }
+
+    /// For an accepted step: the FSAL stage, the three dense-output stages and the
+    /// dense-output coefficients. Returns whether everything is finite.
+    fn finish_step<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        x: f64,
+        h: f64,
+        x_new: f64,
+        stats: &mut Stats,
+    ) -> bool {
+        let n = self.n;
+        sys.rhs(x_new, &self.y_new, &mut self.k[FSAL * n..(FSAL + 1) * n]);
+        stats.n_rhs += 1;
+        if !all_finite(&self.k[FSAL * n..(FSAL + 1) * n]) {
+            return false;
+        }
+        for s in FSAL + 1..N_STAGES {
+            self.stage(sys, s, x, h, x_new);
+        }
+        stats.n_rhs += N_STAGES - FSAL - 1;
+        if !all_finite(&self.k[(FSAL + 1) * n..]) {
+            return false;
+        }
+        for i in 0..n {
+            let y0 = self.y[i];
+            let ydiff = self.y_new[i] - y0;
+            let bspl = h * self.k[i] - ydiff;
+            self.cont[i] = y0;
+            self.cont[n + i] = ydiff;
+            self.cont[2 * n + i] = bspl;
+            self.cont[3 * n + i] = ydiff - h * self.k[FSAL * n + i] - bspl;
+            for (r, row) in D.iter().enumerate() {
+                let mut acc = 0.0;
+                for (&s, &d) in D_STAGES.iter().zip(row.iter()) {
+                    acc += d * self.k[s * n + i];
+                }
+                self.cont[(4 + r) * n + i] = h * acc;
+            }
+        }
+        all_finite(&self.cont)
+    }
+
+    /// Event location and the observer call for an accepted step `x → x_new`.
+    fn after_step<O: FnMut(&DenseStep) -> Control>(
+        &mut self,
+        x: f64,
+        h: f64,
+        x_new: f64,
+        events: &mut [Event],
+        observer: &mut O,
+        hits: &mut Vec<EventHit>,
+    ) -> StepEnd {
+        let n = self.n;
+        self.found.clear();
+        for (e, ev) in events.iter_mut().enumerate() {
+            let g_new = (ev.g)(x_new, &self.y_new);
+            self.g_new[e] = g_new;
+            let g_old = self.g_old[e];
+            let rising = g_old < 0.0 && g_new >= 0.0;
+            let falling = g_old > 0.0 && g_new <= 0.0;
+            let crossing = match ev.direction {
+                Direction::Rising => rising,
+                Direction::Falling => falling,
+                Direction::Both => rising || falling,
+            };
+            if !crossing {
+                continue;
+            }
+            let root = if g_new == 0.0 {
+                x_new
+            } else {
+                let cont = &self.cont;
+                let y_evt = &mut self.y_evt;
+                let g = &mut ev.g;
+                brent_root(
+                    |xx| {
+                        eval_cont(cont, n, x, h, xx, y_evt);
+                        g(xx, y_evt)
+                    },
+                    x,
+                    x_new,
+                    g_old,
+                    g_new,
+                    f64::EPSILON * h.abs(),
+                )
+            };
+            self.found.push((root, e));
+        }
+        // Hits in integration order (stable: ties keep the event order).
+        let dir = h.signum();
+        self.found
+            .sort_by(|a, b| ((a.0 - x) * dir).total_cmp(&((b.0 - x) * dir)));
+        let mut stop: Option<(usize, f64)> = None;
+        for &(xr, e) in &self.found {
+            if xr == x_new {
+                self.y_evt.copy_from_slice(&self.y_new);
+            } else {
+                eval_cont(&self.cont, n, x, h, xr, &mut self.y_evt);
+            }
+            hits.push(EventHit {
+                index: e,
+                x: xr,
+                y: self.y_evt.clone(),
+            });
+            if events[e].terminal {
+                stop = Some((e, xr));
+                break;
+            }
+        }
+        let (x_stop, y_stop) = match stop {
+            Some((_, xr)) => (xr, &self.y_evt[..]),
+            None => (x_new, &self.y_new[..]),
+        };
+        let step = DenseStep {
+            x_old: x,
+            h,
+            x_new: x_stop,
+            y_new: y_stop,
+            cont: &self.cont,
+        };
+        let control = observer(&step);
+        if let Some((e, xr)) = stop {
+            return StepEnd::Stop(StopReason::Event(e), xr);
+        }
+        if control == Control::Stop {
+            self.y_evt.copy_from_slice(&self.y_new);
+            return StepEnd::Stop(StopReason::Observer, x_new);
+        }
+        StepEnd::Continue
+    }
+
+    /// Hairer's `hinit`: a first step size of magnitude ≤ `h_max` from an explicit Euler
+    /// trial step, such that `h^8 max(‖f‖, ‖y''‖) ≈ 0.01` in the scaled norm.
+    fn hinit<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        x: f64,
+        dir: f64,
+        h_max: f64,
+        stats: &mut Stats,
+    ) -> f64 {
+        let n = self.n;
+        let (rtol, atol) = (self.opts.rtol, self.opts.atol);
+        let sk = |y: f64| {
+            let s = atol + rtol * y.abs();
+            if s > 0.0 {
+                s
+            } else {
+                f64::MIN_POSITIVE
+            }
+        };
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..n {
+            let s = sk(self.y[i]);
+            dnf += (self.k[i] / s) * (self.k[i] / s);
+            dny += (self.y[i] / s) * (self.y[i] / s);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        if !(h.is_finite() && h > 0.0) {
+            h = 1e-6;
+        }
+        h = h.min(h_max);
+        for i in 0..n {
+            self.y_stage[i] = self.y[i] + dir * h * self.k[i];
+        }
+        sys.rhs(x + dir * h, &self.y_stage, &mut self.k[n..2 * n]);
+        stats.n_rhs += 1;
+        let mut der2 = 0.0;
+        for i in 0..n {
+            let d = (self.k[n + i] - self.k[i]) / sk(self.y[i]);
+            der2 += d * d;
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / 8.0)
+        };
+        let h = (100.0 * h).min(h1).min(h_max);
+        if h.is_finite() && h > 0.0 {
+            h
+        } else {
+            1e-6_f64.min(h_max)
+        }
+    }
+}
+
+/// Evaluates the dense output (`contd8` of `dop853.f`) of the step `[x_old, x_old + h]`
+/// with coefficients `cont` (8 vectors of length `n`) at `x`.
+#[inline]
+fn eval_cont(cont: &[f64], n: usize, x_old: f64, h: f64, x: f64, out: &mut [f64]) {
+    let s = (x - x_old) / h;
+    let s1 = 1.0 - s;
+    for (i, o) in out.iter_mut().enumerate().take(n) {
+        *o = eval_cont_component(cont, n, s, s1, i);
+    }
+}
+
+#[inline]
+fn eval_cont_component(cont: &[f64], n: usize, s: f64, s1: f64, i: usize) -> f64 {
+    let c = |r: usize| cont[r * n + i];
+    let conp = c(4) + s * (c(5) + s1 * (c(6) + s * c(7)));
+    c(0) + s * (c(1) + s1 * (c(2) + s * (c(3) + s1 * conp)))
+}
+
+/// Brent's root finder (R. P. Brent, *Algorithms for Minimization without Derivatives*,
+/// 1973, ch. 4): inverse quadratic interpolation and secant steps safeguarded by bisection,
+/// on a bracket `[a, b]` with `f(a) f(b) < 0`. Stops when the bracket is below
+/// `4 ε |b| + xtol`; the result is clamped to the initial bracket.
+fn brent_root(
+    mut f: impl FnMut(f64) -> f64,
+    a0: f64,
+    b0: f64,
+    fa0: f64,
+    fb0: f64,
+    xtol: f64,
+) -> f64 {
+    let (lo, hi) = (a0.min(b0), a0.max(b0));
+    let (mut a, mut b, mut fa, mut fb) = (a0, b0, fa0, fb0);
+    if fa == 0.0 {
+        return a;
+    }
+    if fb == 0.0 {
+        return b;
+    }
+    let (mut c, mut fc) = (a, fa);
+    let mut d = b - a;
+    let mut e = d;
+    for _ in 0..200 {
+        if (fb > 0.0) == (fc > 0.0) {
+            // Keep the root between b and c.
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            // b is the best estimate so far.
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol = 2.0 * f64::EPSILON * b.abs() + 0.5 * xtol;
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol || fb == 0.0 {
+            break;
+        }
+        if e.abs() < tol || fa.abs() <= fb.abs() {
+            d = m;
+            e = m;
+        } else {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {
+                let qa = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0));
+                q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol { d } else { tol.copysign(m) };
+        fb = f(b);
+    }
+    if b.is_nan() {
+        return 0.5 * (lo + hi);
+    }
+    b.clamp(lo, hi)
+}
+
+/// Dense output of one accepted step (Hairer's 7th-order continuous extension, `contd8`).
+///
+/// It interpolates on `[x_old, x_old + h]`; [`DenseStep::x_new`] is the end of the step as
+/// the run saw it (before `x_old + h` when a terminal event truncated the step).
+/// Evaluation outside the step extrapolates the polynomial.
+#[derive(Debug, Clone, Copy)]
+pub struct DenseStep<'a> {
+    x_old: f64,
+    h: f64,
+    x_new: f64,
+    y_new: &'a [f64],
+    cont: &'a [f64],
+}
+
+impl DenseStep<'_> {
+    /// Start of the step.
+    pub fn x_old(&self) -> f64 {
+        self.x_old
+    }
+    /// End of the step (the event location for a step truncated by a terminal event).
+    pub fn x_new(&self) -> f64 {
+        self.x_new
+    }
+    /// Length (signed) of the underlying Runge–Kutta step.
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+    /// Dimension of the state.
+    pub fn dim(&self) -> usize {
+        self.y_new.len()
+    }
+    /// The state at [`DenseStep::x_new`].
+    pub fn y_new(&self) -> &[f64] {
+        self.y_new
+    }
+    /// Writes the interpolated state at `x` into `out` (the first `min(out.len(), dim)`
+    /// components).
+    pub fn eval(&self, x: f64, out: &mut [f64]) {
+        eval_cont(self.cont, self.y_new.len(), self.x_old, self.h, x, out);
+    }
+    /// Component `i` of the interpolated state at `x` (NaN if `i >= dim`).
+    pub fn eval_component(&self, i: usize, x: f64) -> f64 {
+        let n = self.y_new.len();
+        if i >= n {
+            return f64::NAN;
+        }
+        let s = (x - self.x_old) / self.h;
+        eval_cont_component(self.cont, n, s, 1.0 - s, i)
+    }
+    /// An owned copy, to keep after the observer returns.
+    pub fn to_owned(&self) -> OwnedDenseStep {
+        OwnedDenseStep {
+            x_old: self.x_old,
+            h: self.h,
+            x_new: self.x_new,
+            y_new: self.y_new.to_vec(),
+            cont: self.cont.to_vec(),
+        }
+    }
+}
+
+/// An owned copy of a [`DenseStep`] (see there).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OwnedDenseStep {
+    x_old: f64,
+    h: f64,
+    x_new: f64,
+    y_new: Vec<f64>,
+    cont: Vec<f64>,
+}
+
+impl OwnedDenseStep {
+    /// Borrows it as a [`DenseStep`].
+    pub fn as_step(&self) -> DenseStep<'_> {
+        DenseStep {
+            x_old: self.x_old,
+            h: self.h,
+            x_new: self.x_new,
+            y_new: &self.y_new,
+            cont: &self.cont,
+        }
+    }
+    /// Start of the step.
+    pub fn x_old(&self) -> f64 {
+        self.x_old
+    }
+    /// End of the step.
+    pub fn x_new(&self) -> f64 {
+        self.x_new
+    }
+    /// The state at the end of the step.
+    pub fn y_new(&self) -> &[f64] {
+        &self.y_new
+    }
+    /// See [`DenseStep::eval`].
+    pub fn eval(&self, x: f64, out: &mut [f64]) {
+        self.as_step().eval(x, out)
+    }
+    /// See [`DenseStep::eval_component`].
+    pub fn eval_component(&self, i: usize, x: f64) -> f64 {
+        self.as_step().eval_component(i, x)
+    }
+}
+
+/// All steps of a run, evaluable anywhere in the integrated interval (binary search over
+/// steps). Steps must be pushed in integration order, each starting where the previous one
+/// ended, all of the same dimension and direction.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DenseSolution {
+    n: usize,
+    x_old: Vec<f64>,
+    h: Vec<f64>,
+    x_new: Vec<f64>,
+    cont: Vec<f64>,
+}
+
+impl DenseSolution {
+    /// An empty solution.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends a step; a step that does not fit (see [`DenseSolution::try_push`]) is
+    /// ignored.
+    pub fn push(&mut self, s: &DenseStep) {
+        let _ = self.try_push(s);
+    }
+
+    /// Appends a step, or says why it does not fit: another dimension, another direction,
+    /// or not starting exactly where the last step ended.
+    pub fn try_push(&mut self, s: &DenseStep) -> Result<(), OdeError> {
+        let n = s.dim();
+        if n == 0 || s.cont.len() != N_CONT * n {
+            return Err(OdeError::InvalidOption(
+                "the dense step is empty".to_string(),
+            ));
+        }
+        if let (Some(&last_x), Some(&last_h)) = (self.x_new.last(), self.h.last()) {
+            if n != self.n {
+                return Err(OdeError::InvalidOption(format!(
+                    "the step has dimension {n}, the solution {}",
+                    self.n
+                )));
+            }
+            if s.h.signum() != last_h.signum() {
+                return Err(OdeError::InvalidOption(
+                    "the step goes in the other direction".to_string(),
+                ));
+            }
+            if s.x_old != last_x {
+                return Err(OdeError::InvalidOption(format!(
+                    "the step starts at x = {} but the solution ends at x = {last_x}",
+                    s.x_old
+                )));
+            }
+        }
+        self.n = n;
+        self.x_old.push(s.x_old);
+        self.h.push(s.h);
+        self.x_new.push(s.x_new);
+        self.cont.extend_from_slice(s.cont);
+        Ok(())
+    }
+
+    /// Index of the step containing `x`, if any.
+    fn locate(&self, x: f64) -> Option<usize> {
+        let (lo, hi) = self.x_range();
+        if !(x >= lo && x <= hi) {
+            return None;
+        }
+        let dir = self.h[0].signum();
+        let k = self.x_new.partition_point(|&xn| (xn - x) * dir < 0.0);
+        (k < self.x_new.len()).then_some(k)
+    }
+
+    /// Writes the state at `x` into `out`; `None` if `x` is outside [`DenseSolution::x_range`]
+    /// or `out.len()` is not the dimension.
+    pub fn eval(&self, x: f64, out: &mut [f64]) -> Option<()> {
+        if out.len() != self.n {
+            return None;
+        }
+        let k = self.locate(x)?;
+        let n = self.n;
+        eval_cont(
+            &self.cont[k * N_CONT * n..(k + 1) * N_CONT * n],
+            n,
+            self.x_old[k],
+            self.h[k],
+            x,
+            out,
+        );
+        Some(())
+    }
+
+    /// Component `i` of the state at `x`; `None` outside the range or for `i >= dim`.
+    pub fn eval_component(&self, i: usize, x: f64) -> Option<f64> {
+        if i >= self.n {
+            return None;
+        }
+        let k = self.locate(x)?;
+        let n = self.n;
+        let s = (x - self.x_old[k]) / self.h[k];
+        Some(eval_cont_component(
+            &self.cont[k * N_CONT * n..(k + 1) * N_CONT * n],
+            n,
+            s,
+            1.0 - s,
+            i,
+        ))
+    }
+
+    /// `(min, max)` of the covered interval (whatever the direction of integration);
+    /// `(NaN, NaN)` when empty.
+    pub fn x_range(&self) -> (f64, f64) {
+        match (self.x_old.first(), self.x_new.last()) {
+            (Some(&a), Some(&b)) => (a.min(b), a.max(b)),
+            _ => (f64::NAN, f64::NAN),
+        }
+    }
+
+    /// Number of steps stored.
+    pub fn n_steps(&self) -> usize {
+        self.x_old.len()
+    }
+
+    /// Dimension of the state (0 when empty).
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Brent on a smooth function with a simple root: converges to the root within a few
+    /// ulps (tolerance 4 ε |x| + xtol with xtol = ε).
+    #[test]
+    fn brent_finds_roots() {
+        let mut calls = 0;
+        let r = brent_root(
+            |x| {
+                calls += 1;
+                x.cos()
+            },
+            0.0,
+            3.0,
+            1.0,
+            3.0_f64.cos(),
+            f64::EPSILON,
+        );
+        assert!((r - std::f64::consts::FRAC_PI_2).abs() < 1e-15, "{r}");
+        assert!(calls < 20, "{calls} evaluations");
+        // A steep, badly scaled function, reversed bracket.
+        let f = |x: f64| (x - 0.3).powi(3) * 1e6;
+        let r = brent_root(f, 1.0, -1.0, f(1.0), f(-1.0), f64::EPSILON);
+        // Triple root: |f| below rounding within ~1e-7 of the root, but the bracket still
+        // shrinks to ulps around a sign change of the computed f.
+        assert!((r - 0.3).abs() < 1e-6, "{r}");
+    }
+
+    /// The interpolant of a step reproduces the step's ends: s = 0 exactly, s = 1 up to the
+    /// rounding of y + (y_new − y).
+    #[test]
+    fn dense_step_ends() {
+        let mut sys = super::super::from_fn(2, |_x, y: &[f64], dy: &mut [f64]| {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+        });
+        let mut solver = Dop853::new(Dop853Options::default());
+        let mut worst: f64 = 0.0;
+        solver
+            .solve(&mut sys, 0.0, &[1.0, 0.0], 3.0, &mut [], |st| {
+                let mut a = [0.0; 2];
+                st.eval(st.x_new(), &mut a);
+                worst = worst.max((a[0] - st.y_new()[0]).abs());
+                worst = worst.max((a[1] - st.y_new()[1]).abs());
+                Control::Continue
+            })
+            .unwrap();
+        assert!(worst < 1e-15, "{worst}");
+    }
+}

@@ -1,0 +1,444 @@
+//! Sampled solutions: run an integrator over an interval, record the state at evenly spaced
+//! output points, and follow the first integrals of [`crate::lax`] along the way.
+//!
+//! This is the *solution → analysis* stage shared by every system: a [`Dynamics`] is an
+//! [`OdeSystem`] that can name its coordinates and evaluate its invariants. [`run`] never
+//! throws away what was computed: if the integrator stops early (a pole of an α ≠ 0 solution,
+//! a step-size underflow) the [`Trajectory`] keeps every output point reached, the last
+//! accepted state, and the reason in [`Trajectory::stop`].
+
+use crate::chain::{Chain, ChainState, PeriodicChain};
+use crate::lax::{self, Invariant, CURVE_MAX_DIM};
+use crate::ode::{rk4::rk4, Control, DenseStep, Dop853, Dop853Options, OdeError, OdeSystem};
+use crate::satellite::Satellite;
+use crate::top::Top;
+use num_complex::Complex64;
+
+/// A system that can be sampled by [`run`]: names of the packed coordinates and invariants.
+pub trait Dynamics: OdeSystem {
+    /// Names of the packed coordinates, in order.
+    fn coordinate_names(&self) -> Vec<String>;
+    /// The first integrals at (x, y) (see [`crate::lax`] for which hold).
+    fn invariants(&self, x: f64, y: &[f64]) -> Vec<Invariant>;
+    /// A short name of the system ("chain", "top", …).
+    fn kind(&self) -> &'static str;
+}
+
+/// The integration method of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Adaptive DOP853 with relative and absolute tolerances.
+    Dop853 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
+    /// Classical RK4 with a fixed step (shortened so that it divides the interval).
+    Rk4 {
+        /// The step length.
+        step: f64,
+    },
+}
+
+/// What to integrate: the interval, the method and the output spacing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSpec {
+    /// Start of the interval.
+    pub x_start: f64,
+    /// End of the interval (may be below `x_start`: integration backwards).
+    pub x_end: f64,
+    /// The integrator.
+    pub method: Method,
+    /// Spacing of the output points (positive).
+    pub output_step: f64,
+}
+
+/// Problems with a [`RunSpec`] found before integrating.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunSpecError {
+    /// A number is not finite.
+    #[error("{0} is not a finite number")]
+    NonFinite(&'static str),
+    /// The interval is empty.
+    #[error("the interval is empty: x_start = x_end = {0}")]
+    EmptyInterval(f64),
+    /// A tolerance is not positive.
+    #[error("the tolerance {name} = {value:e} must be positive")]
+    Tolerance {
+        /// Which tolerance.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The RK4 step is not positive or too small to advance x.
+    #[error(
+        "the step h = {step:e} underflows: it must be positive and large enough that x + h ≠ x \
+         over the interval (|x| up to {x}), with at most {max} steps"
+    )]
+    StepUnderflow {
+        /// The step.
+        step: f64,
+        /// Largest |x| of the interval.
+        x: f64,
+        /// Largest number of steps allowed.
+        max: usize,
+    },
+    /// The output spacing is not positive or gives too many points.
+    #[error("the output spacing {0:e} must be positive and give at most 10,000,000 points")]
+    OutputStep(f64),
+}
+
+/// Largest number of RK4 steps of one run.
+pub const MAX_FIXED_STEPS: usize = 2_000_000_000;
+
+impl RunSpec {
+    /// Check the numbers of the spec.
+    pub fn validate(&self) -> Result<(), RunSpecError> {
+        if !self.x_start.is_finite() {
+            return Err(RunSpecError::NonFinite("x_start"));
+        }
+        if !self.x_end.is_finite() {
+            return Err(RunSpecError::NonFinite("x_end"));
+        }
+        if self.x_start == self.x_end {
+            return Err(RunSpecError::EmptyInterval(self.x_start));
+        }
+        let len = (self.x_end - self.x_start).abs();
+        match self.method {
+            Method::Dop853 { rtol, atol } => {
+                if !(rtol.is_finite() && rtol > 0.0) {
+                    return Err(RunSpecError::Tolerance {
+                        name: "rtol",
+                        value: rtol,
+                    });
+                }
+                if !(atol.is_finite() && atol >= 0.0) {
+                    return Err(RunSpecError::Tolerance {
+                        name: "atol",
+                        value: atol,
+                    });
+                }
+            }
+            Method::Rk4 { step } => {
+                let xmax = self.x_start.abs().max(self.x_end.abs());
+                let bad = !(step.is_finite() && step > 0.0)
+                    || xmax + step == xmax
+                    || len / step > MAX_FIXED_STEPS as f64;
+                if bad {
+                    return Err(RunSpecError::StepUnderflow {
+                        step,
+                        x: xmax,
+                        max: MAX_FIXED_STEPS,
+                    });
+                }
+            }
+        }
+        let o = self.output_step;
+        if !(o.is_finite() && o > 0.0) || len / o > 1e7 {
+            return Err(RunSpecError::OutputStep(o));
+        }
+        Ok(())
+    }
+
+    /// The output points: `x_start + k·Δ` inside the interval, and `x_end` itself.
+    pub fn output_points(&self) -> Vec<f64> {
+        let len = (self.x_end - self.x_start).abs();
+        let sign = (self.x_end - self.x_start).signum();
+        let n = (len / self.output_step * (1.0 - 1e-12)).ceil() as usize;
+        let mut xs: Vec<f64> = (0..n)
+            .map(|k| self.x_start + sign * k as f64 * self.output_step)
+            .collect();
+        xs.push(self.x_end);
+        xs
+    }
+}
+
+/// Work counters of a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RunStats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations (DOP853: from the integrator; RK4: 4 per step).
+    pub rhs_evals: usize,
+    /// Rejected steps (DOP853).
+    pub rejected: usize,
+}
+
+/// A sampled solution with its invariants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Names of the packed coordinates.
+    pub coordinate_names: Vec<String>,
+    /// The invariants at the start (names, values and scales).
+    pub initial: Vec<Invariant>,
+    /// Output abscissae.
+    pub xs: Vec<f64>,
+    /// States at the output points.
+    pub states: Vec<Vec<f64>>,
+    /// Invariant values at the output points.
+    pub invariants: Vec<Vec<Complex64>>,
+    /// Largest relative change of each invariant over the output points.
+    pub max_drift_each: Vec<f64>,
+    /// The last accepted x and state (equal to the last output point unless stopped).
+    pub x_reached: f64,
+    /// Why the run stopped early, if it did.
+    pub stop: Option<OdeError>,
+    /// Work counters.
+    pub stats: RunStats,
+}
+
+impl Trajectory {
+    /// Largest relative change of any invariant over the run (0 if there are none).
+    pub fn max_rel_drift(&self) -> f64 {
+        self.max_drift_each.iter().cloned().fold(0.0, f64::max)
+    }
+
+    /// The invariant values at the last output point.
+    pub fn final_invariants(&self) -> &[Complex64] {
+        self.invariants.last().map(|v| v.as_slice()).unwrap_or(&[])
+    }
+}
+
+struct Recorder<'a, D: Dynamics> {
+    sys: &'a D,
+    traj: Trajectory,
+    grid: Vec<f64>,
+    next: usize,
+}
+
+impl<D: Dynamics> Recorder<'_, D> {
+    fn record(&mut self, x: f64, y: &[f64]) {
+        let inv = self.sys.invariants(x, y);
+        for (k, (i0, v)) in self.traj.initial.iter().zip(&inv).enumerate() {
+            let drift = i0.rel_change(v.value);
+            if drift > self.traj.max_drift_each[k] || drift.is_nan() {
+                self.traj.max_drift_each[k] = drift;
+            }
+        }
+        self.traj.xs.push(x);
+        self.traj.states.push(y.to_vec());
+        self.traj
+            .invariants
+            .push(inv.into_iter().map(|i| i.value).collect());
+    }
+}
+
+/// Integrate `sys` from `y0` as `spec` says, sampling at the output points.
+///
+/// The spec must be valid ([`RunSpec::validate`]); an early stop of the integrator is
+/// reported in [`Trajectory::stop`] with everything computed until then.
+pub fn run<D: Dynamics + Clone>(sys: &mut D, y0: &[f64], spec: &RunSpec) -> Trajectory {
+    let observer_sys = sys.clone();
+    let initial = observer_sys.invariants(spec.x_start, y0);
+    let n_inv = initial.len();
+    let mut rec = Recorder {
+        sys: &observer_sys,
+        traj: Trajectory {
+            coordinate_names: observer_sys.coordinate_names(),
+            initial,
+            xs: Vec::new(),
+            states: Vec::new(),
+            invariants: Vec::new(),
+            max_drift_each: vec![0.0; n_inv],
+            x_reached: spec.x_start,
+            stop: None,
+            stats: RunStats::default(),
+        },
+        grid: spec.output_points(),
+        next: 1,
+    };
+    rec.record(spec.x_start, y0);
+    let forward = spec.x_end > spec.x_start;
+    let mut last_y = y0.to_vec();
+    let result = match spec.method {
+        Method::Dop853 { rtol, atol } => {
+            let opts = Dop853Options {
+                rtol,
+                atol,
+                ..Dop853Options::default()
+            };
+            let mut integ = Dop853::new(opts);
+            let mut buf = vec![0.0; y0.len()];
+            let out = integ.solve(
+                sys,
+                spec.x_start,
+                y0,
+                spec.x_end,
+                &mut [],
+                |st: &DenseStep| {
+                    rec.traj.stats.steps += 1;
+                    let xn = st.x_new();
+                    while rec.next < rec.grid.len() {
+                        let xg = rec.grid[rec.next];
+                        let inside = if forward { xg <= xn } else { xg >= xn };
+                        if !inside {
+                            break;
+                        }
+                        if rec.next == rec.grid.len() - 1 || xg == xn {
+                            buf.copy_from_slice(st.y_new());
+                        } else {
+                            st.eval(xg, &mut buf);
+                        }
+                        rec.record(xg, &buf);
+                        rec.next += 1;
+                    }
+                    rec.traj.x_reached = xn;
+                    last_y.copy_from_slice(st.y_new());
+                    Control::Continue
+                },
+            );
+            out.map(|o| {
+                rec.traj.stats.rhs_evals = o.stats.n_rhs;
+                rec.traj.stats.rejected = o.stats.n_rejected;
+            })
+        }
+        Method::Rk4 { step } => {
+            let len = (spec.x_end - spec.x_start).abs();
+            let n = ((len / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+            let h = len / n as f64;
+            let every = ((spec.output_step / h).round() as usize).max(1);
+            let mut k = 0usize;
+            let out = rk4(sys, spec.x_start, y0, spec.x_end, n, |x, y| {
+                k += 1;
+                rec.traj.stats.steps += 1;
+                if k.is_multiple_of(every) || k == n {
+                    rec.record(x, y);
+                }
+                rec.traj.x_reached = x;
+                last_y.copy_from_slice(y);
+                Control::Continue
+            });
+            rec.traj.stats.rhs_evals = 4 * rec.traj.stats.steps;
+            out.map(|_| ())
+        }
+    };
+    let mut traj = rec.traj;
+    if let Err(e) = result {
+        // keep the last accepted state, the closest one to where the run stopped
+        if traj.xs.last() != Some(&traj.x_reached) {
+            let inv = observer_sys.invariants(traj.x_reached, &last_y);
+            for (k, (i0, v)) in traj.initial.iter().zip(&inv).enumerate() {
+                traj.max_drift_each[k] = traj.max_drift_each[k].max(i0.rel_change(v.value));
+            }
+            traj.xs.push(traj.x_reached);
+            traj.states.push(last_y);
+            traj.invariants
+                .push(inv.into_iter().map(|i| i.value).collect());
+        }
+        traj.stop = Some(e);
+    }
+    traj
+}
+
+fn matrix_names(prefix: &str, d: usize, out: &mut Vec<String>) {
+    for i in 1..=d {
+        for j in 1..=d {
+            out.push(format!("re_{prefix}_{i}_{j}"));
+            out.push(format!("im_{prefix}_{i}_{j}"));
+        }
+    }
+}
+
+impl Dynamics for Chain {
+    fn coordinate_names(&self) -> Vec<String> {
+        let mut v = Vec::new();
+        matrix_names("F", self.dim(), &mut v);
+        matrix_names("B", self.dim(), &mut v);
+        v
+    }
+
+    fn invariants(&self, x: f64, y: &[f64]) -> Vec<Invariant> {
+        let d = self.dim();
+        let s = ChainState::unpack(d, y);
+        lax::chain_invariants(self.c(), self.alpha(), x, &s, d <= CURVE_MAX_DIM)
+    }
+
+    fn kind(&self) -> &'static str {
+        "chain"
+    }
+}
+
+impl Dynamics for PeriodicChain {
+    fn coordinate_names(&self) -> Vec<String> {
+        let mut v = Vec::new();
+        for n in 1..=self.period() {
+            matrix_names(&format!("F{n}"), self.dim(), &mut v);
+        }
+        for n in 1..=self.period() {
+            matrix_names(&format!("B{n}"), self.dim(), &mut v);
+        }
+        v
+    }
+
+    /// The invariants of the equivalent block chain of dimension Nd.
+    fn invariants(&self, x: f64, y: &[f64]) -> Vec<Invariant> {
+        let (fs, bs) = self.unpack(y);
+        let s = self.block_state(&fs, &bs);
+        match self.block_reduction() {
+            Ok(block) => {
+                let nd = block.dim();
+                lax::chain_invariants(block.c(), block.alpha(), x, &s, nd <= CURVE_MAX_DIM)
+            }
+            Err(_) => Vec::new(),
+        }
+    }
+
+    fn kind(&self) -> &'static str {
+        "periodic chain"
+    }
+}
+
+impl Dynamics for Top {
+    fn coordinate_names(&self) -> Vec<String> {
+        let d = self.dim();
+        let mut v = Vec::new();
+        for i in 1..=d {
+            for j in i + 1..=d {
+                v.push(format!("Omega_{i}_{j}"));
+            }
+        }
+        for i in 1..=d {
+            for j in i..=d {
+                v.push(format!("P_{i}_{j}"));
+            }
+        }
+        if self.with_frame() {
+            for i in 1..=d {
+                for j in 1..=d {
+                    v.push(format!("g_{i}_{j}"));
+                }
+            }
+        }
+        v
+    }
+
+    fn invariants(&self, _x: f64, y: &[f64]) -> Vec<Invariant> {
+        let s = self.unpack(y);
+        lax::top_invariants(self, &s, self.dim() <= CURVE_MAX_DIM)
+    }
+
+    fn kind(&self) -> &'static str {
+        "top"
+    }
+}
+
+impl Dynamics for Satellite {
+    fn coordinate_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = (1..=3).map(|i| format!("omega_{i}")).collect();
+        for a in 1..=self.n_masses() {
+            for i in 1..=3 {
+                v.push(format!("p{a}_{i}"));
+            }
+        }
+        v
+    }
+
+    fn invariants(&self, _x: f64, y: &[f64]) -> Vec<Invariant> {
+        lax::satellite_invariants(self, &self.unpack(y), true)
+    }
+
+    fn kind(&self) -> &'static str {
+        "satellite"
+    }
+}
