@@ -291,3 +291,71 @@ fn blow_up_stops_and_keeps_the_trajectory() {
 /// See `blow_up_stops_and_keeps_the_trajectory`.
 const BLOWUP: &str = include_str!("data/pole.toml");
 const BLOWUP_POLE: f64 = include!("data/pole_x.txt");
+
+#[test]
+fn non_positive_tolerance() {
+    let (st, _, err) = simulate_text(TOP_OK, &["--rtol", "0"]);
+    assert_user_error(st, &err, &["option `--rtol`", "rtol = 0e0 must be positive"]);
+    let text = TOP_OK.replace("x_end = 0.5", "x_end = 0.5\nrtol = -1e-3");
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(st, &err, &["field `integrate.rtol`", "must be positive"]);
+}
+
+#[test]
+fn empty_interval() {
+    let (st, _, err) = simulate_text(TOP_OK, &["--x-end", "0"]);
+    assert_user_error(st, &err, &["option `--x-end`", "interval is empty"]);
+}
+
+#[test]
+fn unwritable_output_leaves_no_temporary_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "top.toml", TOP_OK);
+    let out = dir.path().join("no/such/folder/out.csv");
+    let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_user_error(o.status.code().unwrap(), &err, &["out.csv", "cannot write the output file"]);
+    // an existing output is replaced whole (atomic rename), never left half-written
+    let out = dir.path().join("out.csv");
+    std::fs::write(&out, "old").unwrap();
+    let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with("x,Omega_1_2"));
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn two_systems_in_one_file() {
+    let text = format!("{CHAIN_OK}\n{}", TOP_OK.replace("[integrate]\nx_end = 0.5\n", ""));
+    let (st, _, err) = simulate_text(&text, &[]);
+    assert_user_error(st, &err, &["exactly one of the tables", "has 2"]);
+}
+
+#[test]
+fn rk4_runs_and_matches_dop853() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "top.toml", TOP_OK);
+    let get = |extra: &[&str]| {
+        let mut a = vec!["simulate", p.to_str().unwrap(), "--json"];
+        a.extend_from_slice(extra);
+        let o = run(&a);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let a = get(&["--method", "rk4", "--step", "1e-3"]);
+    let b = get(&[]);
+    let fa = a["invariants"]["final"].as_array().unwrap();
+    let fb = b["invariants"]["final"].as_array().unwrap();
+    assert_eq!(fa.len(), fb.len());
+    // RK4 at h = 1e-3 over x ∈ [0, 0.5] with |state| ≈ 10: global error ~ (10h)⁴ · 10 ≈ 1e-7
+    for (x, y) in fa.iter().zip(fb) {
+        let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+        assert!((x - y).abs() < 1e-6 * (1.0 + y.abs()), "{x} vs {y}");
+    }
+    assert_eq!(a["steps"], 500);
+}

@@ -17,6 +17,9 @@
 //! - [`satellite`]: the 3-D satellite equations (Bel) in vector form.
 //! - [`lax`]: the Lax matrix (lax), the spectral-curve polynomial (specC) and invariants.
 //! - [`trajectory`]: sampled runs of any of the systems with their invariants followed.
+//! - [`special`]: Jacobi elliptic functions, Weber (parabolic cylinder) and Hermite functions.
+//! - [`splitting`]: structure-preserving integrators (Lie–Poisson splitting of the top,
+//!   isospectral steps of the chain).
 
 #![warn(missing_docs)]
 
@@ -27,3 +30,5 @@ pub mod ode;
 pub mod satellite;
 pub mod top;
 pub mod trajectory;
+pub mod special;
+pub mod splitting;

@@ -883,35 +883,39 @@ fn magnus_bad_input() {
         .all(|z| z.re.is_nan()));
 }
 
-/// exp agrees with the Taylor series summed in high-ish precision for random-ish matrices of
-/// moderate norm (Padé 13 path with squaring), and exp(A) exp(−A) = I.
+/// exp agrees with a scaled Taylor series (30 terms of exp(A / 2^s) with ‖A / 2^s‖₁ ≤ 0.6,
+/// then s squarings)
+/// on a non-normal complex matrix, both on the Padé 7/9 path (‖A‖₁ ≈ 2.5) and on the
+/// scaling-and-squaring Padé 13 path (8 A, ‖·‖₁ ≈ 20), and exp(A) exp(−A) = I.
 #[test]
 fn expm_accuracy() {
-    let a = DMatrix::from_fn(4, 4, |i, j| {
+    let base = DMatrix::from_fn(4, 4, |i, j| {
         cm(
             ((i * 7 + j * 3) % 5) as f64 * 0.4 - 0.8,
             ((i + 2 * j) % 3) as f64 * 0.3 - 0.3,
         )
     });
-    let e = expm(&a);
-    // Taylor series with scaling by 2^-6 and 6 squarings, 30 terms: converged to rounding.
-    let small = &a * cm(1.0 / 64.0, 0.0);
-    let mut term = DMatrix::<Complex64>::identity(4, 4);
-    let mut sum = term.clone();
-    for k in 1..30 {
-        term = &term * &small * cm(1.0 / k as f64, 0.0);
-        sum += &term;
+    for (scale, s) in [(1.0, 2), (8.0, 6)] {
+        let a = &base * cm(scale, 0.0);
+        let e = expm(&a);
+        let small = &a * cm(0.5f64.powi(s), 0.0);
+        let mut term = DMatrix::<Complex64>::identity(4, 4);
+        let mut sum = term.clone();
+        for k in 1..30 {
+            term = &term * &small * cm(1.0 / k as f64, 0.0);
+            sum += &term;
+        }
+        for _ in 0..s {
+            sum = &sum * &sum;
+        }
+        let err = max_abs(&(&e - &sum)) / max_abs(&sum);
+        let inv = max_abs(&(&e * expm(&(-&a)) - DMatrix::<Complex64>::identity(4, 4)));
+        eprintln!("expm scale {scale}: rel diff to Taylor {err:e}, exp(A)exp(-A) - I: {inv:e}");
+        // Squaring doubles relative errors: the reference is good to ~2^s · 1e-16 ≤ 1e-14
+        // times the conditioning of exp at A (≲ ‖A‖ ≈ 20 here). Bound 1e-13.
+        assert!(err < 1e-13);
+        // The product's rounding is ≈ 1e-16 ‖e^A‖ ‖e^−A‖ (both up to ~e^8); bound 100×.
+        let growth = max_abs(&e) * max_abs(&expm(&(-&a)));
+        assert!(inv < 1e-14 * growth.max(1.0), "{inv} vs growth {growth}");
     }
-    for _ in 0..6 {
-        sum = &sum * &sum;
-    }
-    let err = max_abs(&(&e - &sum)) / max_abs(&sum);
-    let inv = max_abs(&(&e * expm(&(-&a)) - DMatrix::<Complex64>::identity(4, 4)));
-    eprintln!(
-        "expm: rel diff to Taylor {err:e}, exp(A)exp(-A) - I: {inv:e}, ‖A‖ ~ {}",
-        max_abs(&a)
-    );
-    // Both computations are backward stable to ~1e-16 ‖A‖ per squaring level: 1e-13.
-    assert!(err < 1e-13);
-    assert!(inv < 1e-12);
 }

@@ -466,8 +466,9 @@ impl Dop853 {
         let mut err5 = 0.0;
         let mut err3 = 0.0;
         for i in 0..n {
+            // y and y_new are finite here, so sk is finite and ≥ 0.
             let mut sk = atol + rtol * self.y[i].abs().max(self.y_new[i].abs());
-            if !(sk > 0.0) {
+            if sk <= 0.0 {
                 sk = f64::MIN_POSITIVE;
             }
             let mut e3 = 0.0;

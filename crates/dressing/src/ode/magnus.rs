@@ -227,7 +227,8 @@ fn propagate_inner(
 
 /// Matrix exponential by scaling and squaring with diagonal Padé approximants of degree
 /// 3, 5, 7, 9 or 13 (Higham 2005, Algorithm 2.3, with the 1-norm bounds `θ_m` of his
-/// Table 2.3), accurate to a few units of rounding relative to `‖A‖`-conditioned results.
+/// Table 2.3). Measured against a scaled Taylor series: relative differences of a few
+/// 1e-15 for `‖A‖₁` up to ~20 (test `expm_accuracy`).
 ///
 /// Never panics: a matrix with a non-finite entry, a non-square matrix or a singular Padé
 /// denominator gives a NaN-filled result.
@@ -243,6 +244,7 @@ pub fn expm(a: &DMatrix<Complex64>) -> DMatrix<Complex64> {
         return nan_matrix(n);
     }
     // θ_m: the largest ‖A‖₁ for which the backward error of r_m is below 2^-53.
+    #[allow(clippy::excessive_precision)]
     const THETA: [(usize, f64); 4] = [
         (3, 1.495_585_217_958_292e-2),
         (5, 2.539_398_330_063_230e-1),

@@ -184,6 +184,7 @@ pub enum Direction {
 /// Event function `g(x, y)`; a sign change of `g` between the ends of an accepted step is
 /// located on the dense-output interpolant to about `1e-14` relative in `x` (the accuracy
 /// of the root is then limited by that of the interpolant, i.e. by the tolerances).
+#[allow(clippy::type_complexity)]
 pub struct Event<'a> {
     /// The event function.
     pub g: Box<dyn FnMut(f64, &[f64]) -> f64 + 'a>,

@@ -1,0 +1,1 @@
+//! Special functions (placeholder until the module lands).

@@ -1,0 +1,1 @@
+//! Geometric integrators (placeholder until the module lands).
