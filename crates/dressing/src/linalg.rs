@@ -367,6 +367,54 @@ pub fn sylvester_residual(c: &CMat, x: &CMat, r: &CMat) -> f64 {
 // Sylvester solver
 // ---------------------------------------------------------------------------------------------
 
+/// The complex Schur form with its validation: nalgebra's implicit double-shift QR first
+/// (`max_niter` counts QR sweeps; a bound is needed because 0 would iterate forever); if it
+/// does not converge or fails validation, our own single-shift QR with exceptional shifts.
+/// Returns `(Q, T, used_fallback)` with `C = Q T Qᴴ`, T upper triangular.
+fn schur_validated(c: &CMat, norm_c: f64) -> Result<(CMat, CMat, bool), LinalgError> {
+    let d = c.nrows();
+    let max_sweeps = 30 * d.max(10);
+    nalgebra::linalg::Schur::try_new(c.clone(), f64::EPSILON, max_sweeps)
+        .and_then(|s| validate_schur(c, norm_c, s.unpack()))
+        .map(|(q, t)| (q, t, false))
+        .or_else(|| {
+            schur_fallback(c)
+                .and_then(|qt| validate_schur(c, norm_c, qt))
+                .map(|(q, t)| (q, t, true))
+        })
+        .ok_or(LinalgError::SchurFailed)
+}
+
+fn check_square_finite(a: &CMat) -> Result<f64, LinalgError> {
+    let (rows, cols) = a.shape();
+    if rows != cols {
+        return Err(LinalgError::NotSquare { rows, cols });
+    }
+    if rows == 0 {
+        return Err(LinalgError::Empty);
+    }
+    let n = frobenius(a);
+    if !n.is_finite() {
+        return Err(LinalgError::NonFinite);
+    }
+    Ok(n)
+}
+
+/// The complex Schur decomposition `A = Q T Qᴴ` (Q unitary, T upper triangular), computed by
+/// the same validated route as the Sylvester solver of (fbtop): nalgebra's QR, with our own
+/// shifted QR as a fallback where nalgebra stalls.
+pub fn schur(a: &CMat) -> Result<(CMat, CMat), LinalgError> {
+    let n = check_square_finite(a)?;
+    schur_validated(a, n).map(|(q, t, _)| (q, t))
+}
+
+/// Eigenvalues of a square complex matrix (the diagonal of its Schur form, see [`schur`]),
+/// used for Floquet multipliers of monodromy matrices.
+pub fn eigenvalues(a: &CMat) -> Result<Vec<Complex64>, LinalgError> {
+    let (_, t) = schur(a)?;
+    Ok((0..t.nrows()).map(|i| t[(i, i)]).collect())
+}
+
 /// Bartels–Stewart solver for the Sylvester equation `C X + X C = R` of the dressing chain
 /// (fbtop), where `X = F'`.
 ///
@@ -468,20 +516,7 @@ impl SylvesterSolver {
             return Err(LinalgError::NonFinite);
         }
 
-        // nalgebra's complex Schur first (implicit double-shift QR; `max_niter` counts QR
-        // sweeps, and a bound is needed because 0 would iterate forever); if it does not
-        // converge or fails validation, our own single-shift QR with exceptional shifts.
-        let max_sweeps = 30 * d.max(10);
-        let (q, t, fallback) =
-            nalgebra::linalg::Schur::try_new(c.clone(), f64::EPSILON, max_sweeps)
-                .and_then(|s| validate_schur(c, norm_c, s.unpack()))
-                .map(|(q, t)| (q, t, false))
-                .or_else(|| {
-                    schur_fallback(c)
-                        .and_then(|qt| validate_schur(c, norm_c, qt))
-                        .map(|(q, t)| (q, t, true))
-                })
-                .ok_or(LinalgError::SchurFailed)?;
+        let (q, t, fallback) = schur_validated(c, norm_c)?;
         let qh = q.adjoint();
 
         let eigs: Vec<Complex64> = (0..d).map(|i| t[(i, i)]).collect();

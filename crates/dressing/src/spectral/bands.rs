@@ -1,0 +1,406 @@
+//! Band structure of a periodic self-adjoint matrix Schrödinger operator on a window
+//! [λmin, λmax]: every band with its multiplicity, every edge refined and classified, and the
+//! closed gaps inside bands (section "Spectral properties of the matrix Schrödinger
+//! operators").
+//!
+//! The scan works on the three smooth functions of λ given by the reduced Lyapunov polynomial
+//! D of [`crate::spectral::floquet`]: `D(1)`, `D(−1)` and `disc D`. A sign change of one of
+//! them is located by bracketing and refined; it is an *edge* only if the multiplicity on its
+//! two sides differs (periodic for D(1), antiperiodic for D(−1), resonance for disc D); a sign
+//! change of disc D without a change of multiplicity is a collision of multipliers off the
+//! unit circle and is not reported as an edge.
+//!
+//! A double root of D(±1) without a change of multiplicity is a *closed gap* (coexistence of
+//! two periodic or antiperiodic solutions). Sampling cannot tell a tangency from a near miss,
+//! so closed gaps are found as double periodic/antiperiodic eigenvalues by Hill's method
+//! ([`crate::spectral::hill`]); a pair of crossings of D(±1) closer than the resolution with
+//! the multiplicity returning to its value (a tangency split by round-off) is merged into one.
+//!
+//! The grid resolves the oscillation of Δ(λ) ≈ cos(T√λ) (spacing ≤ π√max(|λ|, 1)/(16T) by
+//! default); an interval whose ends have different multiplicities but no detected sign change,
+//! or more than one sign change, is bisected, so no change of multiplicity between grid points
+//! goes unreported.
+
+use crate::spectral::floquet::{discriminant, poly_eval, FloquetError, Monodromy};
+use crate::spectral::hill::{self, Boundary};
+use crate::spectral::Potential;
+use rayon::prelude::*;
+
+/// The kind of a band edge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeKind {
+    /// A multiplier passes τ = 1 (a periodic solution at the edge).
+    Periodic,
+    /// A multiplier passes τ = −1 (an antiperiodic solution).
+    Antiperiodic,
+    /// Two multipliers meet on the unit circle away from ±1 and leave it.
+    Resonance,
+    /// A change of multiplicity whose crossing function was not identified (reported, not
+    /// hidden; should not happen for generic potentials).
+    Unclassified,
+}
+
+impl EdgeKind {
+    /// Name used in reports and JSON.
+    pub fn name(&self) -> &'static str {
+        match self {
+            EdgeKind::Periodic => "periodic",
+            EdgeKind::Antiperiodic => "antiperiodic",
+            EdgeKind::Resonance => "resonance",
+            EdgeKind::Unclassified => "unclassified",
+        }
+    }
+}
+
+/// A band edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    /// Position.
+    pub lambda: f64,
+    /// Its kind.
+    pub kind: EdgeKind,
+    /// Multiplicity just below.
+    pub mult_below: usize,
+    /// Multiplicity just above.
+    pub mult_above: usize,
+    /// Half-width of the final bracket (the error bound of the position).
+    pub error: f64,
+}
+
+/// A closed gap: D(1) or D(−1) touches zero inside a band without changing sign.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosedGap {
+    /// Position.
+    pub lambda: f64,
+    /// Periodic (D(1)) or antiperiodic (D(−1)).
+    pub kind: EdgeKind,
+    /// Multiplicity of the band around it.
+    pub multiplicity: usize,
+}
+
+/// A band: an interval of constant nonzero multiplicity (cut by the window where it ends).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Band {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+    /// Multiplicity (even, 2..=2d).
+    pub multiplicity: usize,
+}
+
+/// The band structure on a window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandStructure {
+    /// The window.
+    pub window: (f64, f64),
+    /// Bands of nonzero multiplicity, in increasing order.
+    pub bands: Vec<Band>,
+    /// Edges inside the window, in increasing order.
+    pub edges: Vec<Edge>,
+    /// Closed gaps inside bands.
+    pub closed_gaps: Vec<ClosedGap>,
+    /// Number of monodromy evaluations spent.
+    pub evaluations: usize,
+}
+
+/// Options of the scan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BandOptions {
+    /// Target accuracy of edge positions (absolute, scaled by max(1, |λ|)).
+    pub edge_tol: f64,
+    /// Least number of grid intervals on the window.
+    pub min_intervals: usize,
+    /// Grid density: the spacing is π√max(|λ|, 1)/(points_per_wave · T), i.e. this many
+    /// points per half-wave of cos(T√λ). Closed gaps closer than about two spacings can merge.
+    pub points_per_wave: f64,
+    /// Two crossings of D(±1) closer than this (relative to max(1, |λ|)) with the
+    /// multiplicity returning to its value are one closed gap split by round-off.
+    pub closed_gap_width: f64,
+}
+
+impl Default for BandOptions {
+    fn default() -> Self {
+        BandOptions {
+            edge_tol: 1e-12,
+            min_intervals: 128,
+            points_per_wave: 16.0,
+            closed_gap_width: 1e-6,
+        }
+    }
+}
+
+/// Errors of the band scan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BandError {
+    /// The window is empty or not finite.
+    #[error("the window [{0}, {1}] is not valid: it needs finite λmin < λmax")]
+    Window(f64, f64),
+    /// The potential is not real symmetric.
+    #[error(
+        "the band structure needs a real symmetric (self-adjoint) potential; for a complex \
+         or non-symmetric one, ask for multipliers at given λ instead"
+    )]
+    NotSelfAdjoint,
+    /// A Floquet computation failed.
+    #[error("{0}")]
+    Floquet(#[from] FloquetError),
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    lambda: f64,
+    mult: usize,
+    f: [f64; 3],
+}
+
+fn sample(mono: &Monodromy, lambda: f64) -> Result<Sample, FloquetError> {
+    let p = mono.analyse(lambda)?;
+    let d = &p.lyapunov;
+    Ok(Sample {
+        lambda,
+        mult: p.multiplicity,
+        f: [poly_eval(d, 1.0), poly_eval(d, -1.0), discriminant(d)],
+    })
+}
+
+const KINDS: [EdgeKind; 3] = [
+    EdgeKind::Periodic,
+    EdgeKind::Antiperiodic,
+    EdgeKind::Resonance,
+];
+
+fn sign_change(a: f64, b: f64) -> bool {
+    (a > 0.0 && b < 0.0) || (a < 0.0 && b > 0.0)
+}
+
+/// Refine a sign change of component `k` between samples `a` and `b` by bisection on λ
+/// (robust, and it keeps a bracket whose width is the error bound).
+fn refine(
+    mono: &Monodromy,
+    k: usize,
+    mut a: Sample,
+    mut b: Sample,
+    tol: f64,
+    evals: &mut usize,
+) -> Result<(f64, f64), FloquetError> {
+    loop {
+        let width = b.lambda - a.lambda;
+        let scale = a.lambda.abs().max(b.lambda.abs()).max(1.0);
+        if width <= tol * scale {
+            return Ok((0.5 * (a.lambda + b.lambda), 0.5 * width));
+        }
+        // secant guess safeguarded into the middle half, else bisection
+        let (fa, fb) = (a.f[k], b.f[k]);
+        let mut m = a.lambda - fa * width / (fb - fa);
+        let q = 0.25 * width;
+        if !(m.is_finite() && m > a.lambda + q && m < b.lambda - q) {
+            m = 0.5 * (a.lambda + b.lambda);
+        }
+        let s = sample(mono, m)?;
+        *evals += 1;
+        if s.f[k] == 0.0 {
+            return Ok((m, 0.0));
+        }
+        if sign_change(a.f[k], s.f[k]) {
+            b = s;
+        } else {
+            a = s;
+        }
+    }
+}
+
+/// Compute the band structure of `mono` on [lo, hi].
+///
+/// With `potential` given (the one `mono` was built from), closed gaps are found as double
+/// periodic/antiperiodic eigenvalues by Hill's method ([`crate::spectral::hill`]); without
+/// it, only those that round-off split into a pair of crossings are reported.
+pub fn band_structure(
+    mono: &Monodromy,
+    potential: Option<&dyn Potential>,
+    lo: f64,
+    hi: f64,
+    opts: &BandOptions,
+) -> Result<BandStructure, BandError> {
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(BandError::Window(lo, hi));
+    }
+    if !mono.is_real_symmetric() {
+        return Err(BandError::NotSelfAdjoint);
+    }
+    let t = mono.period();
+    // grid: spacing resolving cos(T√λ), and at least min_intervals intervals
+    let max_step = (hi - lo) / opts.min_intervals.max(1) as f64;
+    let mut grid = vec![lo];
+    let mut x = lo;
+    while x < hi {
+        let step = (std::f64::consts::PI * x.abs().max(1.0).sqrt() / (opts.points_per_wave * t))
+            .min(max_step);
+        x = (x + step).min(hi);
+        grid.push(x);
+    }
+    let samples: Result<Vec<Sample>, FloquetError> =
+        grid.par_iter().map(|&l| sample(mono, l)).collect();
+    let mut samples = samples?;
+    let mut evals = samples.len();
+
+    // split intervals with more than one sign change among the three functions, or with a
+    // multiplicity change and no sign change, by bisection
+    let mut i = 0;
+    while i + 1 < samples.len() {
+        let (a, b) = (samples[i], samples[i + 1]);
+        let changes = (0..3).filter(|&k| sign_change(a.f[k], b.f[k])).count();
+        let width = b.lambda - a.lambda;
+        let tiny = width <= 0.1 * opts.closed_gap_width * a.lambda.abs().max(1.0);
+        if !tiny && (changes > 1 || (changes == 0 && a.mult != b.mult)) {
+            let m = sample(mono, 0.5 * (a.lambda + b.lambda))?;
+            evals += 1;
+            samples.insert(i + 1, m);
+            continue;
+        }
+        i += 1;
+    }
+
+    let mut closed = Vec::new();
+    // edges: sign changes with a change of multiplicity; multiplicity changes without one
+    let mut edges = Vec::new();
+    for w in samples.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let mut found = false;
+        for k in 0..3 {
+            if sign_change(a.f[k], b.f[k]) {
+                found = true;
+                if a.mult != b.mult {
+                    let (l, err) = refine(mono, k, a, b, opts.edge_tol, &mut evals)?;
+                    edges.push(Edge {
+                        lambda: l,
+                        kind: KINDS[k],
+                        mult_below: a.mult,
+                        mult_above: b.mult,
+                        error: err,
+                    });
+                }
+            }
+        }
+        if !found && a.mult != b.mult {
+            edges.push(Edge {
+                lambda: 0.5 * (a.lambda + b.lambda),
+                kind: EdgeKind::Unclassified,
+                mult_below: a.mult,
+                mult_above: b.mult,
+                error: 0.5 * (b.lambda - a.lambda),
+            });
+        }
+    }
+    // A closed gap is a double root of D(±1). Round-off of size ε in D turns it into either a
+    // near-miss (found above by minimisation) or a pair of crossings ≈ 2√(ε/D'') apart with
+    // the multiplicity returning to its value: such pairs narrower than the resolution are
+    // closed gaps, not a gap of the spectrum.
+    let mut merged: Vec<Edge> = Vec::new();
+    let mut k = 0;
+    while k < edges.len() {
+        if k + 1 < edges.len() {
+            let (e1, e2) = (edges[k], edges[k + 1]);
+            let res = opts.closed_gap_width * e1.lambda.abs().max(1.0);
+            let compatible = e1.kind == e2.kind
+                || e1.kind == EdgeKind::Unclassified
+                || e2.kind == EdgeKind::Unclassified;
+            if e2.lambda - e1.lambda < res
+                && e1.mult_below == e2.mult_above
+                && compatible
+                && e1.mult_below > 0
+            {
+                let mid = 0.5 * (e1.lambda + e2.lambda);
+                let kind = if e1.kind != EdgeKind::Unclassified {
+                    e1.kind
+                } else if e2.kind != EdgeKind::Unclassified {
+                    e2.kind
+                } else {
+                    let s = sample(mono, mid)?;
+                    evals += 1;
+                    if s.f[0].abs() <= s.f[1].abs() {
+                        EdgeKind::Periodic
+                    } else {
+                        EdgeKind::Antiperiodic
+                    }
+                };
+                closed.push(ClosedGap {
+                    lambda: mid,
+                    kind,
+                    multiplicity: e1.mult_below,
+                });
+                k += 2;
+                continue;
+            }
+        }
+        merged.push(edges[k]);
+        k += 1;
+    }
+    let edges = merged;
+    // closed gaps from Hill's method: a periodic or antiperiodic eigenvalue of multiplicity
+    // two inside a band (the multiplicity of the spectrum is the same on both sides)
+    if let Some(u) = potential {
+        for (bc, kind) in [
+            (Boundary::Periodic, EdgeKind::Periodic),
+            (Boundary::Antiperiodic, EdgeKind::Antiperiodic),
+        ] {
+            let ev = hill::eigenvalues(u, bc, hi)?;
+            for w in ev.windows(2) {
+                let l = 0.5 * (w[0] + w[1]);
+                let scale = l.abs().max(1.0);
+                if w[1] - w[0] > opts.closed_gap_width * scale || l <= lo || l >= hi {
+                    continue;
+                }
+                if closed
+                    .iter()
+                    .any(|g: &ClosedGap| (g.lambda - l).abs() < 1e-4 * scale)
+                {
+                    continue;
+                }
+                let delta = 1e-4 * scale;
+                let below = sample(mono, l - delta)?;
+                let above = sample(mono, l + delta)?;
+                evals += 2;
+                if below.mult == above.mult && below.mult > 0 {
+                    closed.push(ClosedGap {
+                        lambda: l,
+                        kind,
+                        multiplicity: below.mult,
+                    });
+                }
+            }
+        }
+    }
+    // closed gaps must sit inside bands
+    closed.retain(|g| g.multiplicity > 0);
+    closed.sort_by(|a, b| a.lambda.partial_cmp(&b.lambda).unwrap());
+
+    // bands between consecutive edges
+    let mut cuts = vec![lo];
+    cuts.extend(edges.iter().map(|e| e.lambda));
+    cuts.push(hi);
+    let mut bands: Vec<Band> = Vec::new();
+    let mut mult = samples[0].mult;
+    for (n, win) in cuts.windows(2).enumerate() {
+        if n > 0 {
+            mult = edges[n - 1].mult_above;
+        }
+        if mult > 0 {
+            match bands.last_mut() {
+                Some(b) if b.hi == win[0] && b.multiplicity == mult => b.hi = win[1],
+                _ => bands.push(Band {
+                    lo: win[0],
+                    hi: win[1],
+                    multiplicity: mult,
+                }),
+            }
+        }
+    }
+    Ok(BandStructure {
+        window: (lo, hi),
+        bands,
+        edges,
+        closed_gaps: closed,
+        evaluations: evals,
+    })
+}

@@ -1,0 +1,541 @@
+//! Monodromy and Floquet analysis of `−ψ'' + U(x)ψ = λψ` for periodic d×d potentials.
+//!
+//! Written as `Ψ' = A(x; λ)Ψ` with `A = [[0, I], [U − λ, 0]]` (2d×2d), the monodromy
+//! `M(λ) = Ψ(T)` (Ψ(0) = I) is computed by Magnus 4 or 6 ([`crate::ode::magnus`]). The
+//! potential is sampled once at the Gauss nodes of every step, and since A is affine in λ the
+//! Magnus exponent of every step is a polynomial in λ (degree 1 for order 4, 3 for order 6)
+//! whose matrix coefficients are computed once: each further λ costs one 2d×2d exponential
+//! and one product per step.
+//!
+//! For real symmetric U and real λ the monodromy is real symplectic,
+//! `M⁻¹ = −𝕁Mᵀ𝕁` with `𝕁 = [[0, I], [−I, 0]]`. Its multipliers come in pairs τ, 1/τ, and the
+//! Lyapunov matrix `Δ = (M + M⁻¹)/2` has d eigenvalues `Δ_k = (τ_k + 1/τ_k)/2`, each double.
+//! The *reduced Lyapunov polynomial* `D(y) = Π_k (y − Δ_k)` (degree d, real coefficients,
+//! from the power sums `tr Δ^j / 2` by Newton's identities) carries everything: the
+//! multiplicity of the spectrum at λ is `2·#{k : Δ_k real, |Δ_k| ≤ 1}` (counted by a Sturm
+//! sequence on [−1, 1], no threshold), periodic edges are sign changes of D(1), antiperiodic
+//! ones of D(−1), resonances (multipliers meeting on the unit circle away from ±1) sign
+//! changes of the discriminant of D (DESIGN.md section 3).
+
+use crate::linalg::{self, CMat};
+use crate::ode::magnus::{expm, MagnusOrder};
+use crate::spectral::Potential;
+use num_complex::Complex64;
+
+/// Errors of the Floquet analysis.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FloquetError {
+    /// The potential has no period.
+    #[error("the potential is not periodic: Floquet theory needs a period T (give `period`)")]
+    NotPeriodic,
+    /// The period is not a positive finite number.
+    #[error("the period T = {0} must be a positive finite number")]
+    BadPeriod(f64),
+    /// The potential gave a non-finite value.
+    #[error("the potential is not finite at x = {0}")]
+    NonFinite(f64),
+    /// No step count reached the accuracy asked for.
+    #[error(
+        "the monodromy did not converge to {tol:e} with up to {steps} Magnus steps per period \
+         (last change {change:e})"
+    )]
+    NoConvergence {
+        /// Requested relative accuracy.
+        tol: f64,
+        /// Largest step count tried.
+        steps: usize,
+        /// Last relative change.
+        change: f64,
+    },
+    /// An eigenvalue computation failed.
+    #[error("{0}")]
+    Linalg(#[from] linalg::LinalgError),
+}
+
+/// A matrix polynomial in λ: `coeffs[p]` multiplies λ^p.
+#[derive(Debug, Clone)]
+struct PolyMat {
+    coeffs: Vec<CMat>,
+}
+
+impl PolyMat {
+    fn linear(a0: CMat, a1: CMat) -> Self {
+        PolyMat {
+            coeffs: vec![a0, a1],
+        }
+    }
+    fn n(&self) -> usize {
+        self.coeffs[0].nrows()
+    }
+    fn scale(&self, s: f64) -> Self {
+        PolyMat {
+            coeffs: self
+                .coeffs
+                .iter()
+                .map(|c| c * Complex64::new(s, 0.0))
+                .collect(),
+        }
+    }
+    fn add(&self, o: &PolyMat) -> Self {
+        let n = self.n();
+        let deg = self.coeffs.len().max(o.coeffs.len());
+        let coeffs = (0..deg)
+            .map(|p| {
+                let mut m = CMat::zeros(n, n);
+                if let Some(a) = self.coeffs.get(p) {
+                    m += a;
+                }
+                if let Some(b) = o.coeffs.get(p) {
+                    m += b;
+                }
+                m
+            })
+            .collect();
+        PolyMat { coeffs }
+    }
+    fn sub(&self, o: &PolyMat) -> Self {
+        self.add(&o.scale(-1.0))
+    }
+    /// The commutator [self, o] as a polynomial (degrees add).
+    fn commutator(&self, o: &PolyMat) -> Self {
+        let n = self.n();
+        let deg = self.coeffs.len() + o.coeffs.len() - 1;
+        let mut coeffs = vec![CMat::zeros(n, n); deg];
+        for (p, a) in self.coeffs.iter().enumerate() {
+            for (q, b) in o.coeffs.iter().enumerate() {
+                coeffs[p + q] += a * b - b * a;
+            }
+        }
+        PolyMat { coeffs }
+    }
+    fn eval_into(&self, lambda: Complex64, out: &mut CMat) {
+        out.copy_from(&self.coeffs[self.coeffs.len() - 1]);
+        for c in self.coeffs.iter().rev().skip(1) {
+            *out *= lambda;
+            *out += c;
+        }
+    }
+}
+
+/// `A(x; λ) = [[0, I], [U − λ, 0]]` as a polynomial in λ.
+fn a_of(u: &CMat) -> PolyMat {
+    let d = u.nrows();
+    let mut a0 = CMat::zeros(2 * d, 2 * d);
+    let mut a1 = CMat::zeros(2 * d, 2 * d);
+    for i in 0..d {
+        a0[(i, d + i)] = Complex64::new(1.0, 0.0);
+        a1[(d + i, i)] = Complex64::new(-1.0, 0.0);
+        for j in 0..d {
+            a0[(d + i, j)] = u[(i, j)];
+        }
+    }
+    PolyMat::linear(a0, a1)
+}
+
+/// The Magnus exponent of one step as a polynomial in λ (the formulas of
+/// [`crate::ode::magnus::magnus_exponent`], applied to matrix polynomials).
+fn exponent_poly(order: MagnusOrder, h: f64, samples: &[PolyMat]) -> PolyMat {
+    match order {
+        MagnusOrder::Four => {
+            let (a1, a2) = (&samples[0], &samples[1]);
+            a1.add(a2)
+                .scale(0.5 * h)
+                .add(&a2.commutator(a1).scale(3f64.sqrt() / 12.0 * h * h))
+        }
+        MagnusOrder::Six => {
+            let (a1, a2, a3) = (&samples[0], &samples[1], &samples[2]);
+            let alpha1 = a2.scale(h);
+            let alpha2 = a3.sub(a1).scale(15f64.sqrt() * h / 3.0);
+            let alpha3 = a3.sub(&a2.scale(2.0)).add(a1).scale(10.0 * h / 3.0);
+            let c1 = alpha1.commutator(&alpha2);
+            let c2 = alpha1
+                .commutator(&alpha3.scale(2.0).add(&c1))
+                .scale(-1.0 / 60.0);
+            let left = alpha1.scale(-20.0).sub(&alpha3).add(&c1);
+            let right = alpha2.add(&c2);
+            alpha1
+                .add(&alpha3.scale(1.0 / 12.0))
+                .add(&left.commutator(&right).scale(1.0 / 240.0))
+        }
+    }
+}
+
+/// The monodromy map λ ↦ M(λ) of a periodic potential, with the Magnus exponents of its
+/// steps precomputed as polynomials in λ.
+#[derive(Debug, Clone)]
+pub struct Monodromy {
+    d: usize,
+    period: f64,
+    order: MagnusOrder,
+    steps: Vec<PolyMat>,
+    real: bool,
+    symmetric: bool,
+}
+
+impl Monodromy {
+    /// Sample `u` over one period with `n_steps` Magnus steps of the given order.
+    pub fn new(
+        u: &dyn Potential,
+        order: MagnusOrder,
+        n_steps: usize,
+    ) -> Result<Self, FloquetError> {
+        let period = u.period().ok_or(FloquetError::NotPeriodic)?;
+        if !(period.is_finite() && period > 0.0) {
+            return Err(FloquetError::BadPeriod(period));
+        }
+        let n_steps = n_steps.max(1);
+        let h = period / n_steps as f64;
+        let d = u.dim();
+        let mut buf = CMat::zeros(d, d);
+        let mut steps = Vec::with_capacity(n_steps);
+        for k in 0..n_steps {
+            let x0 = k as f64 * h;
+            let mut samples = Vec::new();
+            for c in order.gauss_nodes() {
+                let x = x0 + c * h;
+                u.eval_into(x, &mut buf);
+                if buf.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                    return Err(FloquetError::NonFinite(x));
+                }
+                samples.push(a_of(&buf));
+            }
+            steps.push(exponent_poly(order, h, &samples));
+        }
+        Ok(Monodromy {
+            d,
+            period,
+            order,
+            steps,
+            real: u.is_real(),
+            symmetric: u.is_symmetric(),
+        })
+    }
+
+    /// Choose the number of steps: double from `start` until the monodromy at each of the
+    /// `probe` values of λ changes by less than `tol` relative (the change between N and 2N
+    /// steps estimates the error of the coarser one; the finer one is kept).
+    pub fn converged(
+        u: &dyn Potential,
+        order: MagnusOrder,
+        probes: &[f64],
+        tol: f64,
+    ) -> Result<(Self, f64), FloquetError> {
+        let mut n = 16;
+        let mut coarse = Monodromy::new(u, order, n)?;
+        let mut change = f64::INFINITY;
+        while n <= 1 << 14 {
+            let fine = Monodromy::new(u, order, 2 * n)?;
+            change = probes
+                .iter()
+                .map(|&l| {
+                    let a = coarse.matrix(Complex64::new(l, 0.0));
+                    let b = fine.matrix(Complex64::new(l, 0.0));
+                    (a - &b).norm() / b.norm()
+                })
+                .fold(0.0, f64::max);
+            // the error of the finer run is 2^-p of the change (order p)
+            let est = change / (1u64 << order.order()) as f64;
+            if est < tol {
+                return Ok((fine, est));
+            }
+            coarse = fine;
+            n *= 2;
+        }
+        Err(FloquetError::NoConvergence {
+            tol,
+            steps: n,
+            change,
+        })
+    }
+
+    /// The dimension d of the potential (the monodromy is 2d×2d).
+    pub fn dim(&self) -> usize {
+        self.d
+    }
+
+    /// The period T.
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// Number of Magnus steps per period.
+    pub fn n_steps(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// The Magnus order.
+    pub fn order(&self) -> MagnusOrder {
+        self.order
+    }
+
+    /// Whether the potential is real symmetric (self-adjoint Floquet theory applies).
+    pub fn is_real_symmetric(&self) -> bool {
+        self.real && self.symmetric
+    }
+
+    /// The monodromy matrix M(λ) = Ψ(T), Ψ(0) = I.
+    pub fn matrix(&self, lambda: Complex64) -> CMat {
+        let n = 2 * self.d;
+        let mut m = CMat::identity(n, n);
+        let mut om = CMat::zeros(n, n);
+        for s in &self.steps {
+            s.eval_into(lambda, &mut om);
+            m = expm(&om) * m;
+        }
+        if self.real && lambda.im == 0.0 {
+            m.apply(|z| z.im = 0.0);
+        }
+        m
+    }
+
+    /// Floquet data at a real λ.
+    pub fn analyse(&self, lambda: f64) -> Result<FloquetPoint, FloquetError> {
+        analyse(
+            &self.matrix(Complex64::new(lambda, 0.0)),
+            self.d,
+            lambda,
+            self.is_real_symmetric(),
+        )
+    }
+}
+
+/// Floquet data at one λ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloquetPoint {
+    /// The spectral parameter.
+    pub lambda: f64,
+    /// The 2d multipliers (eigenvalues of M).
+    pub multipliers: Vec<Complex64>,
+    /// Coefficients of the reduced Lyapunov polynomial `D(y) = Σ coeffs[k] y^k` (monic, degree d);
+    /// empty unless U is real symmetric.
+    pub lyapunov: Vec<f64>,
+    /// Multiplicity of the spectrum at λ (number of bounded Floquet solutions, 0..=2d).
+    pub multiplicity: usize,
+    /// How the multiplicity was obtained.
+    pub method: MultiplicityMethod,
+    /// Symplectic defect ‖MᵀJM − J‖ / ‖M‖² (real symmetric U only; 0 otherwise).
+    pub symplectic_defect: f64,
+}
+
+/// How a multiplicity was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MultiplicityMethod {
+    /// `2·#{Δ_k real in [−1, 1]}` from the reduced Lyapunov polynomial (self-adjoint case).
+    Lyapunov,
+    /// `#{τ : |log|τ|| < tol}` (non-symmetric or complex U): a threshold, labelled as such.
+    UnitCircleThreshold,
+}
+
+impl MultiplicityMethod {
+    /// A short name for reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            MultiplicityMethod::Lyapunov => "lyapunov",
+            MultiplicityMethod::UnitCircleThreshold => "unit-circle threshold |log|tau|| < 1e-8",
+        }
+    }
+}
+
+/// `M⁻¹ = −𝕁Mᵀ𝕁` for a symplectic M.
+fn symplectic_inverse(m: &CMat, d: usize) -> CMat {
+    // for X = [[a, b], [c, e]] in d×d blocks, −𝕁X𝕁 = [[e, −c], [−b, a]]; here X = Mᵀ
+    let mt = m.transpose();
+    let mut inv = CMat::zeros(2 * d, 2 * d);
+    for i in 0..d {
+        for j in 0..d {
+            inv[(i, j)] = mt[(d + i, d + j)];
+            inv[(i, d + j)] = -mt[(d + i, j)];
+            inv[(d + i, j)] = -mt[(i, d + j)];
+            inv[(d + i, d + j)] = mt[(i, j)];
+        }
+    }
+    inv
+}
+
+/// The reduced Lyapunov polynomial of a real symplectic monodromy: coefficients (ascending,
+/// monic, degree d) of `D(y) = Π (y − Δ_k)`.
+pub fn lyapunov_polynomial(m: &CMat, d: usize) -> Vec<f64> {
+    let inv = symplectic_inverse(m, d);
+    let delta = (m + inv).map(|z| z.re * 0.5);
+    // power sums s_j = tr(Δ^j)/2
+    let mut s = vec![0.0; d + 1];
+    let mut pw = delta.clone();
+    for (j, sj) in s.iter_mut().enumerate().skip(1) {
+        if j > 1 {
+            pw = &pw * &delta;
+        }
+        *sj = 0.5 * pw.trace();
+    }
+    // Newton's identities: k e_k = Σ_{i=1}^k (−1)^{i−1} e_{k−i} s_i
+    let mut e = vec![0.0; d + 1];
+    e[0] = 1.0;
+    for k in 1..=d {
+        let mut acc = 0.0;
+        for i in 1..=k {
+            let sign = if i % 2 == 1 { 1.0 } else { -1.0 };
+            acc += sign * e[k - i] * s[i];
+        }
+        e[k] = acc / k as f64;
+    }
+    // D(y) = Σ_k (−1)^k e_k y^{d−k}
+    let mut coeffs = vec![0.0; d + 1];
+    for (k, ek) in e.iter().enumerate() {
+        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        coeffs[d - k] = sign * ek;
+    }
+    coeffs
+}
+
+/// Evaluate a polynomial with ascending coefficients.
+pub fn poly_eval(c: &[f64], y: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, a| acc * y + a)
+}
+
+fn poly_deriv(c: &[f64]) -> Vec<f64> {
+    c.iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, a)| k as f64 * a)
+        .collect()
+}
+
+/// Remainder of a divided by b (ascending coefficients).
+fn poly_rem(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut r = a.to_vec();
+    let db = b.len() - 1;
+    let lead = b[db];
+    while r.len() > db {
+        let k = r.len() - 1;
+        let q = r[k] / lead;
+        for i in 0..=db {
+            r[k - db + i] -= q * b[i];
+        }
+        r.pop();
+    }
+    r
+}
+
+fn trim(mut p: Vec<f64>, scale: f64) -> Vec<f64> {
+    while p.len() > 1 && p[p.len() - 1].abs() <= 1e-14 * scale {
+        p.pop();
+    }
+    p
+}
+
+/// Number of distinct real roots of `p` in `(a, b]` by a Sturm sequence.
+pub fn sturm_count(p: &[f64], a: f64, b: f64) -> usize {
+    let scale = p
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let mut seq = vec![trim(p.to_vec(), scale)];
+    if seq[0].len() <= 1 {
+        return 0;
+    }
+    seq.push(trim(poly_deriv(&seq[0]), scale));
+    while seq[seq.len() - 1].len() > 1 {
+        let n = seq.len();
+        let r: Vec<f64> = poly_rem(&seq[n - 2], &seq[n - 1])
+            .iter()
+            .map(|v| -v)
+            .collect();
+        let r = trim(r, scale);
+        if r.iter().all(|v| v.abs() <= 1e-14 * scale) {
+            break;
+        }
+        seq.push(r);
+    }
+    let variations = |x: f64| {
+        let mut count: usize = 0;
+        let mut last = 0.0f64;
+        for q in &seq {
+            let v = poly_eval(q, x);
+            if v != 0.0 {
+                if last != 0.0 && (v > 0.0) != (last > 0.0) {
+                    count += 1;
+                }
+                last = v;
+            }
+        }
+        count
+    };
+    variations(a).saturating_sub(variations(b))
+}
+
+/// Discriminant of a monic real polynomial (ascending coefficients): Π_{i<j} (r_i − r_j)²,
+/// as (−1)^{n(n−1)/2} Res(p, p') by the Sylvester determinant.
+pub fn discriminant(p: &[f64]) -> f64 {
+    let n = p.len() - 1;
+    if n < 2 {
+        return 1.0;
+    }
+    let dp = poly_deriv(p);
+    let m = n - 1;
+    let size = n + m;
+    let mut s = nalgebra::DMatrix::<f64>::zeros(size, size);
+    // rows of p (descending coefficients), m of them; rows of p', n of them
+    for r in 0..m {
+        for k in 0..=n {
+            s[(r, r + k)] = p[n - k];
+        }
+    }
+    for r in 0..n {
+        for k in 0..=m {
+            s[(m + r, r + k)] = dp[m - k];
+        }
+    }
+    let res = s.determinant();
+    let sign = if (n * (n - 1) / 2) % 2 == 0 {
+        1.0
+    } else {
+        -1.0
+    };
+    sign * res / p[n]
+}
+
+/// Floquet data of a monodromy matrix M (2d×2d) at λ.
+pub fn analyse(
+    m: &CMat,
+    d: usize,
+    lambda: f64,
+    real_symmetric: bool,
+) -> Result<FloquetPoint, FloquetError> {
+    let multipliers = linalg::eigenvalues(m)?;
+    if real_symmetric {
+        let lyap = lyapunov_polynomial(m, d);
+        let count = sturm_count(&lyap, -1.0 - 1e-300, 1.0);
+        let j = symplectic_defect(m, d);
+        Ok(FloquetPoint {
+            lambda,
+            multipliers,
+            lyapunov: lyap,
+            multiplicity: 2 * count,
+            method: MultiplicityMethod::Lyapunov,
+            symplectic_defect: j,
+        })
+    } else {
+        let count = multipliers
+            .iter()
+            .filter(|t| t.norm().ln().abs() < 1e-8)
+            .count();
+        Ok(FloquetPoint {
+            lambda,
+            multipliers,
+            lyapunov: Vec::new(),
+            multiplicity: count,
+            method: MultiplicityMethod::UnitCircleThreshold,
+            symplectic_defect: 0.0,
+        })
+    }
+}
+
+/// ‖MᵀJM − J‖_F / max(1, ‖M‖_F²) for 𝕁 = [[0, I], [−I, 0]].
+pub fn symplectic_defect(m: &CMat, d: usize) -> f64 {
+    let mut j = CMat::zeros(2 * d, 2 * d);
+    for i in 0..d {
+        j[(i, d + i)] = Complex64::new(1.0, 0.0);
+        j[(d + i, i)] = Complex64::new(-1.0, 0.0);
+    }
+    let defect = (m.transpose() * &j * m - &j).norm();
+    defect / m.norm_squared().max(1.0)
+}

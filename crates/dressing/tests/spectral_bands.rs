@@ -1,0 +1,84 @@
+//! Band structures against closed forms: the pseudo-Mathieu operator (A) and its
+//! characteristic equation (chareq), including the closed gaps (ERRATA item 16).
+
+use dressing::ode::magnus::MagnusOrder;
+use dressing::spectral::bands::{band_structure, BandOptions, EdgeKind};
+use dressing::spectral::floquet::Monodromy;
+use dressing::spectral::potential::PseudoMathieu;
+
+/// Expected edges of (A) from (chareq): z± = λ + 1 ± √(4λ + A²) with multiplicity
+/// 2·#{z > 0}: −A²/4 is a resonance edge for A < 2 (0 → 4), 1 ± A antiperiodic.
+fn expected_edges(a: f64) -> Vec<(f64, EdgeKind, usize, usize)> {
+    if a < 2.0 {
+        vec![
+            (-a * a / 4.0, EdgeKind::Resonance, 0, 4),
+            (1.0 - a, EdgeKind::Antiperiodic, 4, 2),
+            (1.0 + a, EdgeKind::Antiperiodic, 2, 4),
+        ]
+    } else {
+        vec![
+            (1.0 - a, EdgeKind::Antiperiodic, 0, 2),
+            (1.0 + a, EdgeKind::Antiperiodic, 2, 4),
+        ]
+    }
+}
+
+#[test]
+fn pseudo_mathieu_bands_edges_and_closed_gaps() {
+    for a in [0.6, 1.0, 1.7, 2.5, 3.0] {
+        let u = PseudoMathieu { a };
+        let (mono, est) = Monodromy::converged(&u, MagnusOrder::Six, &[-4.0, 40.0], 1e-14).unwrap();
+        let (lo, hi) = (-4.0, 40.0);
+        let bs = band_structure(&mono, Some(&u), lo, hi, &BandOptions::default()).unwrap();
+        let want = expected_edges(a);
+        assert_eq!(bs.edges.len(), want.len(), "A = {a}: {:#?}", bs.edges);
+        for (e, (l, kind, below, above)) in bs.edges.iter().zip(&want) {
+            // monodromy error ~1e-14 relative; the edge functions have slope O(1) there, so
+            // the positions are good to ~1e-12 (the refinement target)
+            assert!(
+                (e.lambda - l).abs() < 1e-10,
+                "A = {a}: edge {} vs {l}",
+                e.lambda
+            );
+            assert_eq!(e.kind, *kind, "A = {a} at {l}");
+            assert_eq!(
+                (e.mult_below, e.mult_above),
+                (*below, *above),
+                "A = {a} at {l}"
+            );
+        }
+        // the last band runs to the end of the window with multiplicity 4
+        let last = bs.bands.last().unwrap();
+        assert_eq!((last.hi, last.multiplicity), (hi, 4));
+        // closed gaps: λ = n² + 1 ± √(4n² + A²) inside the spectrum, periodic for odd n
+        let mut want_gaps = Vec::new();
+        for n in 1..10 {
+            let nf = n as f64;
+            let s = (4.0 * nf * nf + a * a).sqrt();
+            for l in [nf * nf + 1.0 - s, nf * nf + 1.0 + s] {
+                let inside = bs.bands.iter().any(|b| b.lo + 1e-6 < l && l < b.hi - 1e-6);
+                if inside {
+                    let kind = if n % 2 == 1 {
+                        EdgeKind::Periodic
+                    } else {
+                        EdgeKind::Antiperiodic
+                    };
+                    want_gaps.push((l, kind));
+                }
+            }
+        }
+        want_gaps.sort_by(|x, y| x.0.partial_cmp(&y.0).unwrap());
+        let mut got: Vec<_> = bs.closed_gaps.iter().map(|g| (g.lambda, g.kind)).collect();
+        got.sort_by(|x, y| x.0.partial_cmp(&y.0).unwrap());
+        assert_eq!(
+            got.len(),
+            want_gaps.len(),
+            "A = {a} (est {est:e}): got {got:?}, want {want_gaps:?}"
+        );
+        for ((gl, gk), (wl, wk)) in got.iter().zip(&want_gaps) {
+            // a tangency is located by minimisation: error ~ √(noise/curvature) ≈ 1e-7
+            assert!((gl - wl).abs() < 1e-6, "A = {a}: closed gap {gl} vs {wl}");
+            assert_eq!(gk, wk);
+        }
+    }
+}

@@ -1,0 +1,225 @@
+//! Monodromy and Floquet analysis against independent truths: a direct Magnus run, a DOP853
+//! integration of the same equation, symplecticity, and the closed-form characteristic
+//! equation (chareq) of the pseudo-Mathieu operator (A).
+
+use dressing::linalg::CMat;
+use dressing::ode::magnus::{propagate, MagnusOrder};
+use dressing::ode::{from_fn, Control, Dop853, Dop853Options, OdeSystem};
+use dressing::spectral::floquet::{discriminant, lyapunov_polynomial, sturm_count, Monodromy};
+use dressing::spectral::potential::PseudoMathieu;
+use dressing::spectral::Potential;
+use num_complex::Complex64;
+use rand::{Rng, SeedableRng};
+
+fn c(re: f64) -> Complex64 {
+    Complex64::new(re, 0.0)
+}
+
+/// A random real symmetric trigonometric potential of period T.
+#[derive(Clone)]
+struct TrigPotential {
+    d: usize,
+    period: f64,
+    coef: Vec<(CMat, CMat)>, // (cos kx, sin kx) coefficients, symmetric real
+}
+
+impl TrigPotential {
+    fn random(rng: &mut impl Rng, d: usize, period: f64, modes: usize) -> Self {
+        let sym = |rng: &mut dyn rand::RngCore| {
+            let a = nalgebra::DMatrix::<f64>::from_fn(d, d, |_, _| rng.gen_range(-1.0..1.0));
+            (&a + a.transpose()).map(c)
+        };
+        let coef = (0..=modes).map(|_| (sym(rng), sym(rng))).collect();
+        TrigPotential { d, period, coef }
+    }
+}
+
+impl Potential for TrigPotential {
+    fn dim(&self) -> usize {
+        self.d
+    }
+    fn eval_into(&self, x: f64, out: &mut CMat) {
+        out.fill(c(0.0));
+        let w = 2.0 * std::f64::consts::PI / self.period;
+        for (k, (a, b)) in self.coef.iter().enumerate() {
+            let (s, co) = (w * k as f64 * x).sin_cos();
+            *out += a * c(co) + b * c(s);
+        }
+    }
+    fn period(&self) -> Option<f64> {
+        Some(self.period)
+    }
+    fn is_real(&self) -> bool {
+        true
+    }
+    fn is_symmetric(&self) -> bool {
+        true
+    }
+}
+
+fn a_matrix(u: &dyn Potential, x: f64, lambda: Complex64) -> CMat {
+    let d = u.dim();
+    let ux = u.eval(x);
+    let mut a = CMat::zeros(2 * d, 2 * d);
+    for i in 0..d {
+        a[(i, d + i)] = c(1.0);
+        for j in 0..d {
+            a[(d + i, j)] = ux[(i, j)] - if i == j { lambda } else { c(0.0) };
+        }
+    }
+    a
+}
+
+/// Independent route: DOP853 at rtol 1e-13 on the 2·(2d)² real equations Ψ' = AΨ.
+fn monodromy_dop853(u: &dyn Potential, lambda: f64) -> CMat {
+    let d = u.dim();
+    let n = 2 * d;
+    let t = u.period().unwrap();
+    let mut sys = from_fn(n * n, |x: f64, y: &[f64], dy: &mut [f64]| {
+        let a = a_matrix(u, x, c(lambda));
+        for i in 0..n {
+            for j in 0..n {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += a[(i, k)].re * y[k * n + j];
+                }
+                dy[i * n + j] = s;
+            }
+        }
+    });
+    let mut y0 = vec![0.0; n * n];
+    for i in 0..n {
+        y0[i * n + i] = 1.0;
+    }
+    let mut ode = Dop853::new(Dop853Options {
+        rtol: 1e-13,
+        atol: 1e-15,
+        ..Default::default()
+    });
+    let _ = sys.dim();
+    let y = ode
+        .solve(&mut sys, 0.0, &y0, t, &mut [], |_| Control::Continue)
+        .unwrap()
+        .y;
+    CMat::from_fn(n, n, |i, j| c(y[i * n + j]))
+}
+
+#[test]
+fn precomputed_polynomial_exponents_match_a_direct_magnus_run() {
+    let u = PseudoMathieu { a: 1.7 };
+    for order in [MagnusOrder::Four, MagnusOrder::Six] {
+        let mono = Monodromy::new(&u, order, 40).unwrap();
+        for lambda in [-3.0, 0.5, 7.25, 40.0] {
+            let a = mono.matrix(c(lambda));
+            let b = propagate(
+                order,
+                |x| a_matrix(&u, x, c(lambda)),
+                0.0,
+                std::f64::consts::PI,
+                40,
+            );
+            // the same arithmetic up to the order of operations: round-off only
+            assert!(
+                (&a - &b).norm() < 1e-12 * b.norm(),
+                "{order:?} λ = {lambda}: {}",
+                (&a - &b).norm()
+            );
+        }
+    }
+}
+
+#[test]
+fn monodromy_matches_dop853_for_random_symmetric_potentials() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
+    for (d, t) in [(2usize, 1.0), (2, 2.5), (3, 1.5), (3, 2.0)] {
+        let u = TrigPotential::random(&mut rng, d, t, 3);
+        let lambdas = [-2.0, 1.0, 15.0];
+        let (mono, est) = Monodromy::converged(&u, MagnusOrder::Six, &lambdas, 1e-14).unwrap();
+        assert!(est < 1e-14);
+        for &l in &lambdas {
+            let a = mono.matrix(c(l));
+            let b = monodromy_dop853(&u, l);
+            // DOP853 at rtol 1e-13 over one period: global error a few times 1e-13 of ‖M‖
+            let err = (&a - &b).norm() / b.norm();
+            assert!(err < 2e-12, "d = {d}, T = {t}, λ = {l}: {err:e}");
+            let p = mono.analyse(l).unwrap();
+            // Magnus keeps the monodromy symplectic to round-off (relative to ‖M‖²)
+            assert!(
+                p.symplectic_defect < 1e-13,
+                "defect {:e}",
+                p.symplectic_defect
+            );
+        }
+    }
+}
+
+/// (chareq): ρ⁴ − 2(λ+1)ρ² + (λ−1)² − A² = 0; the multiplicity is the number of real ρ.
+fn mathieu_multiplicity(a: f64, lambda: f64) -> usize {
+    let disc = 4.0 * lambda + a * a;
+    if disc < 0.0 {
+        return 0;
+    }
+    let zp = lambda + 1.0 + disc.sqrt();
+    let zm = lambda + 1.0 - disc.sqrt();
+    2 * (zp > 0.0) as usize + 2 * (zm > 0.0) as usize
+}
+
+#[test]
+fn pseudo_mathieu_multiplicities_follow_chareq() {
+    for a in [1.0, 2.0, 3.0] {
+        let u = PseudoMathieu { a };
+        let (mono, _) = Monodromy::converged(&u, MagnusOrder::Six, &[-5.0, 30.0], 1e-13).unwrap();
+        let edges = [-a * a / 4.0, 1.0 - a, 1.0 + a];
+        let mut checked = 0;
+        let mut l = -6.0;
+        while l < 30.0 {
+            l += 0.0731;
+            // skip points within 1e-6 of an edge or a closed gap (n² + 1 ± √(4n² + A²))
+            let near_edge = edges.iter().any(|e| (l - e).abs() < 1e-6);
+            let near_gap = (1..8).any(|n: i32| {
+                let n = n as f64;
+                let s = (4.0 * n * n + a * a).sqrt();
+                (l - (n * n + 1.0 + s)).abs() < 1e-6 || (l - (n * n + 1.0 - s)).abs() < 1e-6
+            });
+            if near_edge || near_gap {
+                continue;
+            }
+            let p = mono.analyse(l).unwrap();
+            assert_eq!(
+                p.multiplicity,
+                mathieu_multiplicity(a, l),
+                "A = {a}, λ = {l}, D = {:?}",
+                p.lyapunov
+            );
+            checked += 1;
+        }
+        assert!(checked > 400);
+    }
+}
+
+#[test]
+fn lyapunov_polynomial_of_a_block_diagonal_monodromy() {
+    // M = diag of two 2×2 rotations/boosts: Δ_k = (τ_k + 1/τ_k)/2 known exactly
+    let th: f64 = 0.7;
+    let b: f64 = 1.3;
+    let mut m = CMat::zeros(4, 4);
+    // ordering (q1, q2, p1, p2): rotation in (q1, p1), hyperbolic in (q2, p2)
+    m[(0, 0)] = c(th.cos());
+    m[(0, 2)] = c(th.sin());
+    m[(2, 0)] = c(-th.sin());
+    m[(2, 2)] = c(th.cos());
+    m[(1, 1)] = c(b.cosh());
+    m[(1, 3)] = c(b.sinh());
+    m[(3, 1)] = c(b.sinh());
+    m[(3, 3)] = c(b.cosh());
+    let p = lyapunov_polynomial(&m, 2);
+    // D(y) = (y − cos θ)(y − cosh b)
+    let (r1, r2) = (th.cos(), b.cosh());
+    let want = [r1 * r2, -(r1 + r2), 1.0];
+    for k in 0..3 {
+        assert!((p[k] - want[k]).abs() < 1e-14, "{p:?} vs {want:?}");
+    }
+    assert_eq!(sturm_count(&p, -1.0, 1.0), 1);
+    let disc = discriminant(&p);
+    assert!((disc - (r1 - r2).powi(2)).abs() < 1e-13);
+}
