@@ -223,3 +223,55 @@ fn lyapunov_polynomial_of_a_block_diagonal_monodromy() {
     let disc = discriminant(&p);
     assert!((disc - (r1 - r2).powi(2)).abs() < 1e-13);
 }
+
+/// The exact monodromy of (A): with φ = R(x)ψ, R = [[cos x, sin x], [−sin x, cos x]], (mat)
+/// has constant coefficients, φ'' = −2Ωφ' + (AJ − (λ − 1))φ, so Φ = (φ, φ') = e^{xK}Φ(0).
+/// Mapping back with ψ = Rᵀφ, ψ' = Rᵀ'φ + Rᵀφ' gives M = G(π) e^{πK} G(0)⁻¹.
+pub fn pseudo_mathieu_exact_monodromy(a: f64, lambda: f64) -> CMat {
+    use dressing::ode::magnus::expm;
+    let mut k = CMat::zeros(4, 4);
+    k[(0, 2)] = c(1.0);
+    k[(1, 3)] = c(1.0);
+    // AJ − (λ − 1) with J = diag(1, −1)
+    k[(2, 0)] = c(a - (lambda - 1.0));
+    k[(3, 1)] = c(-a - (lambda - 1.0));
+    // −2Ω with Ω = [[0, −1], [1, 0]]
+    k[(2, 3)] = c(2.0);
+    k[(3, 2)] = c(-2.0);
+    let g = |x: f64| {
+        let (s, co) = x.sin_cos();
+        // Rᵀ and (Rᵀ)'
+        let rt = [[co, -s], [s, co]];
+        let drt = [[-s, -co], [co, -s]];
+        let mut g = CMat::zeros(4, 4);
+        for i in 0..2 {
+            for j in 0..2 {
+                g[(i, j)] = c(rt[i][j]);
+                g[(2 + i, j)] = c(drt[i][j]);
+                g[(2 + i, 2 + j)] = c(rt[i][j]);
+            }
+        }
+        g
+    };
+    let pi = std::f64::consts::PI;
+    g(pi) * expm(&(k * c(pi))) * g(0.0).try_inverse().unwrap()
+}
+
+#[test]
+fn pseudo_mathieu_monodromy_matches_the_closed_form() {
+    for a in [0.5, 2.0, 3.0] {
+        let u = PseudoMathieu { a };
+        let (mono, est) = Monodromy::converged(&u, MagnusOrder::Six, &[-3.0, 30.0], 1e-14).unwrap();
+        for l in [-3.0, -0.5, 1.0, 4.3, 12.0, 30.0] {
+            let exact = pseudo_mathieu_exact_monodromy(a, l);
+            let m = mono.matrix(c(l));
+            let err = (&m - &exact).norm() / exact.norm();
+            // the convergence estimate bounds the Magnus error; the closed form itself has the
+            // round-off of one 4×4 exponential of norm ≈ π·max(|λ|, 4)
+            assert!(
+                err < 1e-12 && err < 100.0 * est.max(1e-15),
+                "A = {a}, λ = {l}: {err:e} (est {est:e})"
+            );
+        }
+    }
+}
