@@ -23,6 +23,8 @@ pub enum System {
     Top(Top, TopState),
     /// (Bel).
     Satellite(Satellite, SatelliteState),
+    /// A potential given directly (`[potential]`).
+    Potential(crate::potential::PotentialSpec),
 }
 
 /// A loaded problem file.
@@ -71,6 +73,7 @@ pub fn load(path: &Path) -> Result<Problem, UserError> {
         raw.chain.is_some(),
         raw.top.is_some(),
         raw.satellite.is_some(),
+        raw.potential.is_some(),
     ]
     .iter()
     .filter(|b| **b)
@@ -79,8 +82,8 @@ pub fn load(path: &Path) -> Result<Problem, UserError> {
         return Err(UserError::file(
             path,
             format!(
-                "a problem file must contain exactly one of the tables [chain], [top] or \
-                 [satellite]; this one has {n_sys}"
+                "a problem file must contain exactly one of the tables [chain], [top], \
+                 [satellite] or [potential]; this one has {n_sys}"
             ),
         ));
     }
@@ -88,6 +91,8 @@ pub fn load(path: &Path) -> Result<Problem, UserError> {
         load_chain(&ctx, c)?
     } else if let Some(t) = &raw.top {
         load_top(&ctx, t)?
+    } else if let Some(p) = &raw.potential {
+        System::Potential(crate::potential::load(path, p)?)
     } else {
         load_satellite(&ctx, raw.satellite.as_ref().expect("counted above"))?
     };

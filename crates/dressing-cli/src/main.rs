@@ -4,10 +4,13 @@
 //! problem, and exit status 2.
 
 mod error;
+mod expr;
 mod load;
 mod output;
+mod potential;
 mod problem;
 mod simulate;
+mod spectrum;
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -27,6 +30,11 @@ enum Command {
     /// Integrate a chain (fbtop)/(fbx), a top (Bog2) or a satellite (Bel) from a TOML problem
     /// file; print a summary of its invariants and optionally write the trajectory as CSV.
     Simulate(simulate::SimulateArgs),
+    /// Band structure of L = -D² + U(x) on a window (--lambda MIN:MAX) or Floquet data at
+    /// given λ (--at L1,L2,...), for a [potential] or the potential of a top or chain solution.
+    Spectrum(spectrum::SpectrumArgs),
+    /// Discrete levels of L = -D² + U(x) for a confining [potential].
+    Eigen(spectrum::EigenArgs),
 }
 
 fn main() -> ExitCode {
@@ -40,6 +48,8 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Simulate(a) => simulate::simulate(a),
+        Command::Spectrum(a) => spectrum::spectrum(a),
+        Command::Eigen(a) => spectrum::eigen(a),
     };
     match result {
         Ok(text) => {

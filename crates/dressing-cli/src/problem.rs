@@ -134,6 +134,8 @@ pub struct RawProblem {
     pub top: Option<RawTop>,
     /// `[satellite]`.
     pub satellite: Option<RawSatellite>,
+    /// `[potential]`: a named closed form or expressions (read by `crate::potential`).
+    pub potential: Option<toml::Table>,
     /// `[integrate]`.
     #[serde(default)]
     pub integrate: RawIntegrate,

@@ -142,6 +142,13 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
             let y0 = sat.pack(&s);
             (run(&mut sat, &y0, &spec), "satellite (Bel)", 3, false)
         }
+        System::Potential(_) => {
+            return Err(UserError::file(
+                &args.problem,
+                "simulate integrates a [chain], [top] or [satellite]; a [potential] table \
+                 describes an operator: use `dressing spectrum` or `dressing eigen` on it",
+            ))
+        }
     };
     let elapsed = t0.elapsed().as_secs_f64();
     if let Some(out) = &args.out {

@@ -73,6 +73,10 @@ fn every_example_runs_and_keeps_its_invariants() {
         if p.extension().and_then(|s| s.to_str()) != Some("toml") {
             continue;
         }
+        // [potential] examples describe operators, not dynamics (see the spectrum tests)
+        if std::fs::read_to_string(&p).unwrap().contains("[potential]") {
+            continue;
+        }
         n += 1;
         let tmp = tempfile::tempdir().unwrap();
         let csv = tmp.path().join("out.csv");
@@ -295,7 +299,11 @@ const BLOWUP_POLE: f64 = include!("data/pole_x.txt");
 #[test]
 fn non_positive_tolerance() {
     let (st, _, err) = simulate_text(TOP_OK, &["--rtol", "0"]);
-    assert_user_error(st, &err, &["option `--rtol`", "rtol = 0e0 must be positive"]);
+    assert_user_error(
+        st,
+        &err,
+        &["option `--rtol`", "rtol = 0e0 must be positive"],
+    );
     let text = TOP_OK.replace("x_end = 0.5", "x_end = 0.5\nrtol = -1e-3");
     let (st, _, err) = simulate_text(&text, &[]);
     assert_user_error(st, &err, &["field `integrate.rtol`", "must be positive"]);
@@ -312,15 +320,31 @@ fn unwritable_output_leaves_no_temporary_file() {
     let dir = tempfile::tempdir().unwrap();
     let p = write(dir.path(), "top.toml", TOP_OK);
     let out = dir.path().join("no/such/folder/out.csv");
-    let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = run(&[
+        "simulate",
+        p.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert_user_error(o.status.code().unwrap(), &err, &["out.csv", "cannot write the output file"]);
+    assert_user_error(
+        o.status.code().unwrap(),
+        &err,
+        &["out.csv", "cannot write the output file"],
+    );
     // an existing output is replaced whole (atomic rename), never left half-written
     let out = dir.path().join("out.csv");
     std::fs::write(&out, "old").unwrap();
-    let o = run(&["simulate", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = run(&[
+        "simulate",
+        p.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(0));
-    assert!(std::fs::read_to_string(&out).unwrap().starts_with("x,Omega_1_2"));
+    assert!(std::fs::read_to_string(&out)
+        .unwrap()
+        .starts_with("x,Omega_1_2"));
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()
         .filter_map(|e| e.ok())
@@ -331,7 +355,10 @@ fn unwritable_output_leaves_no_temporary_file() {
 
 #[test]
 fn two_systems_in_one_file() {
-    let text = format!("{CHAIN_OK}\n{}", TOP_OK.replace("[integrate]\nx_end = 0.5\n", ""));
+    let text = format!(
+        "{CHAIN_OK}\n{}",
+        TOP_OK.replace("[integrate]\nx_end = 0.5\n", "")
+    );
     let (st, _, err) = simulate_text(&text, &[]);
     assert_user_error(st, &err, &["exactly one of the tables", "has 2"]);
 }
@@ -344,7 +371,12 @@ fn rk4_runs_and_matches_dop853() {
         let mut a = vec!["simulate", p.to_str().unwrap(), "--json"];
         a.extend_from_slice(extra);
         let o = run(&a);
-        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
     };
     let a = get(&["--method", "rk4", "--step", "1e-3"]);
@@ -358,4 +390,226 @@ fn rk4_runs_and_matches_dop853() {
         assert!((x - y).abs() < 1e-6 * (1.0 + y.abs()), "{x} vs {y}");
     }
     assert_eq!(a["steps"], 500);
+}
+
+// ---- spectrum and eigen ----
+
+fn spectrum_json(path: &Path, extra: &[&str]) -> serde_json::Value {
+    let mut a = vec!["spectrum", path.to_str().unwrap(), "--json"];
+    a.extend_from_slice(extra);
+    let o = run(&a);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn spectrum_of_the_pseudo_mathieu_example() {
+    let v = spectrum_json(
+        &root().join("examples/potential-pseudo-mathieu.toml"),
+        &["--lambda", "-3:20"],
+    );
+    // A = 3 > 2: spectrum [1 − A, ∞) = [−2, ∞), multiplicity 2 up to 1 + A = 4, then 4
+    let bands = v["bands"].as_array().unwrap();
+    assert_eq!(bands.len(), 2);
+    assert!((bands[0]["lo"].as_f64().unwrap() + 2.0).abs() < 1e-10);
+    assert!((bands[0]["hi"].as_f64().unwrap() - 4.0).abs() < 1e-10);
+    assert_eq!(bands[0]["multiplicity"], 2);
+    assert_eq!(bands[1]["multiplicity"], 4);
+    assert_eq!(bands[1]["hi"], 20.0);
+    let edges = v["edges"].as_array().unwrap();
+    assert!(edges.iter().all(|e| e["kind"] == "antiperiodic"));
+    assert!(v["method"].as_str().unwrap().starts_with("floquet"));
+}
+
+#[test]
+fn spectrum_of_a_user_written_potential_matches_the_named_one() {
+    let text = r#"
+[potential]
+U = [["a*cos(2*x)", "a*sin(2*x)"], ["a*sin(2*x)", "-a*cos(2*x)"]]
+period = "pi"
+a = 3
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "u.toml", text);
+    let a = spectrum_json(&p, &["--lambda", "-3:20"]);
+    let b = spectrum_json(
+        &root().join("examples/potential-pseudo-mathieu.toml"),
+        &["--lambda", "-3:20"],
+    );
+    let ea = a["edges"].as_array().unwrap();
+    let eb = b["edges"].as_array().unwrap();
+    assert_eq!(ea.len(), eb.len());
+    for (x, y) in ea.iter().zip(eb) {
+        assert!((x["lambda"].as_f64().unwrap() - y["lambda"].as_f64().unwrap()).abs() < 1e-10);
+    }
+}
+
+#[test]
+fn spectrum_at_points_reports_multipliers() {
+    // (λ = 10 would be a closed gap of A = 3: n = 2, 5 + √(16 + 9))
+    let v = spectrum_json(
+        &root().join("examples/potential-pseudo-mathieu.toml"),
+        &["--at", "0,9"],
+    );
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 2);
+    assert_eq!(pts[0]["multiplicity"], 2);
+    assert_eq!(pts[1]["multiplicity"], 4);
+    for p in pts {
+        assert_eq!(p["multipliers"].as_array().unwrap().len(), 4);
+    }
+}
+
+#[test]
+fn spectrum_check_of_the_2d_top_agrees() {
+    let v = spectrum_json(
+        &root().join("examples/top-2d.toml"),
+        &["--lambda", "-30:30", "--check"],
+    );
+    assert_eq!(v["check"]["edges_agree"], true);
+    // the Floquet route works from a dense output at rtol 1e-13: edges agree to ~1e-11
+    assert!(v["check"]["max_edge_difference"].as_f64().unwrap() < 1e-9);
+}
+
+#[test]
+fn spectrum_of_the_3d_top_uses_the_algebraic_route() {
+    let v = spectrum_json(
+        &root().join("examples/top-3d.toml"),
+        &["--lambda", "-30:60"],
+    );
+    assert!(v["method"].as_str().unwrap().starts_with("algebraic"));
+    let bands = v["bands"].as_array().unwrap();
+    // Theorem 3: above the largest eigenvalue of P the multiplicity is 2d = 6
+    assert_eq!(bands.last().unwrap()["multiplicity"], 6);
+}
+
+#[test]
+fn eigen_of_the_oscillator_example() {
+    let o = run(&[
+        "eigen",
+        root()
+            .join("examples/potential-oscillator.toml")
+            .to_str()
+            .unwrap(),
+        "--count",
+        "8",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let levels = v["levels"].as_array().unwrap();
+    for (n, l) in levels.iter().enumerate() {
+        // (disc): 2nα with α = 1, each level double
+        assert!((l["lambda"].as_f64().unwrap() - 2.0 * n as f64).abs() < 1e-10);
+        assert_eq!(l["multiplicity"], 2);
+    }
+}
+
+#[test]
+fn spectrum_and_eigen_on_every_example_succeed_or_refuse_cleanly() {
+    for e in std::fs::read_dir(root().join("examples")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().and_then(|s| s.to_str()) != Some("toml") {
+            continue;
+        }
+        for args in [
+            vec![
+                "spectrum",
+                p.to_str().unwrap(),
+                "--lambda",
+                "-5:20",
+                "--json",
+            ],
+            vec!["eigen", p.to_str().unwrap(), "--count", "4", "--json"],
+        ] {
+            let o = run(&args);
+            let code = o.status.code().unwrap();
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(code == 0 || code == 2, "{args:?}: {code} {err}");
+            assert!(!err.contains("panicked"));
+            if code == 0 {
+                let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+                assert!(
+                    v.get("bands").is_some() || v.get("levels").is_some(),
+                    "{args:?}"
+                );
+                // JSON cannot hold NaN; also no "NaN" inside strings
+                assert!(!String::from_utf8_lossy(&o.stdout).contains("NaN"));
+            } else {
+                assert_user_error(code, &err, &[p.file_name().unwrap().to_str().unwrap()]);
+            }
+        }
+    }
+}
+
+const PM: &str = "[potential]\nname = \"pseudo-mathieu\"\nA = 1\n";
+
+#[test]
+fn spectrum_bad_window() {
+    let (st, _, err) = simulate_text_cmd("spectrum", PM, &["--lambda", "5:1"]);
+    assert_user_error(st, &err, &["option `--lambda`", "MIN < MAX"]);
+    let (st, _, err) = simulate_text_cmd("spectrum", PM, &["--lambda", "abc"]);
+    assert_user_error(st, &err, &["option `--lambda`"]);
+}
+
+#[test]
+fn expression_that_does_not_parse() {
+    let text = "[potential]\nU = [[\"cos(x\", \"0\"], [\"0\", \"1\"]]\nperiod = 1\n";
+    let (st, _, err) = simulate_text_cmd("spectrum", text, &["--lambda", "0:1"]);
+    assert_user_error(
+        st,
+        &err,
+        &["`potential.U[1][1]`", "\"cos(x\" does not parse"],
+    );
+}
+
+#[test]
+fn expression_that_is_not_finite() {
+    let text = "[potential]\nU = [[\"1/(x - 0.5)\", \"0\"], [\"0\", \"1\"]]\nperiod = 1\n";
+    let (st, _, err) = simulate_text_cmd("spectrum", text, &["--lambda", "0:1"]);
+    assert_user_error(st, &err, &["`potential.U[1][1]`", "not finite at x = 0.5"]);
+}
+
+#[test]
+fn expression_with_an_undefined_name() {
+    let text = "[potential]\nU = [[\"q*x\", \"0\"], [\"0\", \"1\"]]\nperiod = 1\n";
+    let (st, _, err) = simulate_text_cmd("spectrum", text, &["--lambda", "0:1"]);
+    assert_user_error(st, &err, &["`potential.U[1][1]`", "uses `q`"]);
+}
+
+#[test]
+fn non_periodic_potential_to_spectrum() {
+    let text = "[potential]\nU = [[\"x^2\", \"0\"], [\"0\", \"x^2\"]]\n";
+    let (st, _, err) = simulate_text_cmd("spectrum", text, &["--lambda", "0:10"]);
+    assert_user_error(st, &err, &["not periodic", "dressing eigen"]);
+}
+
+#[test]
+fn non_confining_potential_to_eigen() {
+    let (st, _, err) = simulate_text_cmd("eigen", PM, &["--count", "3"]);
+    assert_user_error(st, &err, &["confin"]);
+}
+
+/// Like `simulate_text` for another subcommand.
+fn simulate_text_cmd(cmd: &str, text: &str, extra: &[&str]) -> (i32, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "problem.toml", text);
+    let mut args = vec![cmd, p.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }

@@ -114,8 +114,9 @@ pub struct SolutionPotential {
     sol: DenseSolution,
     period: Option<f64>,
     real: bool,
-    /// Largest relative asymmetry ‖Ũ − Ũᵀ‖/‖Ũ‖ seen on a check grid (top only; ~round-off
-    /// by the identity in the proof of Theorem 3, ERRATA item 2).
+    /// Largest relative asymmetry ‖Ũ − Ũᵀ‖/‖Ũ‖ seen on a check grid (for the top, of
+    /// S U S⁻¹: round-off by the identity in the proof of Theorem 3, ERRATA item 2; for the
+    /// chain, of U itself).
     pub asymmetry: f64,
 }
 
@@ -168,13 +169,22 @@ impl SolutionPotential {
         let real = chain.alpha().im == 0.0
             && chain.c().iter().all(|z| z.im == 0.0)
             && y0.iter().skip(1).step_by(2).all(|v| *v == 0.0);
-        Ok(SolutionPotential {
+        let mut pot = SolutionPotential {
             source: Source::Chain(ch),
             sol,
             period,
             real,
             asymmetry: 0.0,
-        })
+        };
+        // symmetric potentials arise from the reductions (symf), (symv): detect it on a grid
+        let span = period.unwrap_or(x_max);
+        let mut worst = 0.0f64;
+        for k in 0..64 {
+            let u = pot.unsymmetrised(span * k as f64 / 64.0);
+            worst = worst.max((&u - u.transpose()).norm() / u.norm().max(1e-300));
+        }
+        pot.asymmetry = worst;
+        Ok(pot)
     }
 
     /// The period found, if any.
@@ -253,7 +263,9 @@ impl Potential for SolutionPotential {
         self.real
     }
 
+    /// The top's `S U S⁻¹` is symmetric by Theorem 3; a chain's potential is taken as
+    /// symmetric when its asymmetry on the check grid is round-off (≤ 1e-12).
     fn is_symmetric(&self) -> bool {
-        matches!(self.source, Source::Top { .. })
+        matches!(self.source, Source::Top { .. }) || self.asymmetry <= 1e-12
     }
 }

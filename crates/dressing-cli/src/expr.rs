@@ -1,0 +1,192 @@
+//! User-written potentials: a `[potential]` table with `U` as rows of expression strings in
+//! `x` (parsed by the `exmex` crate), numeric parameters defined in the same table, and an
+//! optional `period`.
+
+use crate::error::UserError;
+use dressing::linalg::CMat;
+use dressing::spectral::Potential;
+use exmex::prelude::*;
+use num_complex::Complex64;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// One parsed entry: the expression and, for each of its variables, where its value comes
+/// from (x, or a parameter value).
+struct Entry {
+    expr: FlatEx<f64>,
+    /// For each variable of `expr` (in exmex's order): None for x, Some(value) for parameters.
+    vars: Vec<Option<f64>>,
+}
+
+/// Give unary minus the usual mathematical precedence (below `^`): exmex binds a unary
+/// operator tighter than `^`, so `-x^2` would mean (−x)². A minus at the start or after
+/// `(`, `,` or a binary operator other than `^` becomes `(0-1)*`; after `^` it is left
+/// alone, so `2^-x` keeps meaning 2^(−x).
+pub fn fix_unary_minus(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 8);
+    let mut prev: Option<char> = None;
+    for ch in s.chars() {
+        if ch == '-' && matches!(prev, None | Some('(' | ',' | '+' | '-' | '*' | '/')) {
+            out.push_str("(0-1)*");
+            prev = Some('*');
+            continue;
+        }
+        out.push(ch);
+        if !ch.is_whitespace() {
+            prev = Some(ch);
+        }
+    }
+    out
+}
+
+/// A potential given by expressions.
+pub struct ExprPotential {
+    d: usize,
+    entries: Vec<Entry>,
+    period: Option<f64>,
+    symmetric: bool,
+}
+
+impl ExprPotential {
+    /// Parse the rows of `U` with the parameters; `file` and `field` name errors.
+    pub fn parse(
+        file: &Path,
+        rows: &[Vec<String>],
+        params: &BTreeMap<String, f64>,
+        period: Option<f64>,
+    ) -> Result<Self, UserError> {
+        let d = rows.len();
+        if d == 0 {
+            return Err(UserError::field(
+                file,
+                "potential.U",
+                "U is empty; write it as an array of rows",
+            ));
+        }
+        let mut entries = Vec::new();
+        for (i, r) in rows.iter().enumerate() {
+            if r.len() != d {
+                return Err(UserError::field(
+                    file,
+                    "potential.U",
+                    format!(
+                        "U must be square: it has {d} rows but row {} has {} entries",
+                        i + 1,
+                        r.len()
+                    ),
+                ));
+            }
+            for (j, text) in r.iter().enumerate() {
+                let field = format!("potential.U[{}][{}]", i + 1, j + 1);
+                let expr = exmex::parse::<f64>(&fix_unary_minus(text)).map_err(|e| {
+                    UserError::field(file, &field, format!("\"{text}\" does not parse: {e}"))
+                })?;
+                let mut vars = Vec::new();
+                for v in expr.var_names() {
+                    if v == "x" {
+                        vars.push(None);
+                    } else if let Some(val) = params.get(v) {
+                        vars.push(Some(*val));
+                    } else if v == "pi" {
+                        vars.push(Some(std::f64::consts::PI));
+                    } else {
+                        return Err(UserError::field(
+                            file,
+                            &field,
+                            format!(
+                                "\"{text}\" uses `{v}`, which is neither x nor a parameter of \
+                                 [potential]; define it there, e.g. {v} = 1.0"
+                            ),
+                        ));
+                    }
+                }
+                entries.push(Entry { expr, vars });
+            }
+        }
+        let mut pot = ExprPotential {
+            d,
+            entries,
+            period,
+            symmetric: false,
+        };
+        // check finiteness and symmetry on a grid (over one period, or on [−10, 10])
+        let span = period.unwrap_or(20.0);
+        let x0 = if period.is_some() { 0.0 } else { -10.0 };
+        let mut sym = true;
+        for k in 0..=256 {
+            let x = x0 + span * k as f64 / 256.0;
+            for i in 0..d {
+                for j in 0..d {
+                    let v = pot.entry(i, j, x);
+                    if !v.is_finite() {
+                        return Err(UserError::field(
+                            file,
+                            &format!("potential.U[{}][{}]", i + 1, j + 1),
+                            format!("the expression is not finite at x = {x} (value {v})"),
+                        ));
+                    }
+                    if j > i {
+                        let w = pot.entry(j, i, x);
+                        if (v - w).abs() > 1e-14 * (v.abs() + w.abs()) {
+                            sym = false;
+                        }
+                    }
+                }
+            }
+        }
+        pot.symmetric = sym;
+        Ok(pot)
+    }
+
+    fn entry(&self, i: usize, j: usize, x: f64) -> f64 {
+        let e = &self.entries[i * self.d + j];
+        let vals: Vec<f64> = e.vars.iter().map(|v| v.unwrap_or(x)).collect();
+        e.expr.eval(&vals).unwrap_or(f64::NAN)
+    }
+}
+
+impl Potential for ExprPotential {
+    fn dim(&self) -> usize {
+        self.d
+    }
+    fn eval_into(&self, x: f64, out: &mut CMat) {
+        for i in 0..self.d {
+            for j in 0..self.d {
+                out[(i, j)] = Complex64::new(self.entry(i, j, x), 0.0);
+            }
+        }
+    }
+    fn period(&self) -> Option<f64> {
+        self.period
+    }
+    fn is_real(&self) -> bool {
+        true
+    }
+    fn is_symmetric(&self) -> bool {
+        self.symmetric
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fix_unary_minus;
+    use exmex::prelude::*;
+
+    fn eval(s: &str, x: f64) -> f64 {
+        let e = exmex::parse::<f64>(&fix_unary_minus(s)).unwrap();
+        let vals: Vec<f64> = e.var_names().iter().map(|_| x).collect();
+        e.eval(&vals).unwrap()
+    }
+
+    #[test]
+    fn unary_minus_has_mathematical_precedence() {
+        assert_eq!(eval("-x^2", 2.0), -4.0);
+        assert_eq!(eval("exp(-x^2)", 3.0), (-9.0f64).exp());
+        assert_eq!(eval("2^-x", 1.0), 0.5);
+        assert_eq!(eval("3*-x", 2.0), -6.0);
+        assert_eq!(eval("1 - -x", 2.0), 3.0);
+        assert_eq!(eval("x - 1 - 1", 5.0), 3.0);
+        assert_eq!(eval("x / 2 * 4", 1.0), 2.0);
+        assert_eq!(eval("-(x + 1)", 1.0), -2.0);
+    }
+}

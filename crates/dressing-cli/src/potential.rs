@@ -1,0 +1,264 @@
+//! The `[potential]` table: a named closed form of the paper, or a user-written potential.
+//!
+//! ```toml
+//! [potential]
+//! name = "pseudo-mathieu"      # (A): U = A [[cos 2x, sin 2x], [sin 2x, -cos 2x]]
+//! A = 3
+//! ```
+//! ```toml
+//! [potential]
+//! name = "exotic-oscillator"   # (pot2) with alpha, k, gamma and phase = omega1 - omega0
+//! alpha = 1
+//! k = 0.5
+//! gamma = 0.05
+//! ```
+//! ```toml
+//! [potential]                  # expressions in x; other numeric keys are parameters
+//! U = [["a*cos(2*x)", "a*sin(2*x)"], ["a*sin(2*x)", "-a*cos(2*x)"]]
+//! period = "pi"
+//! a = 1.5
+//! ```
+
+use crate::error::UserError;
+use crate::expr::ExprPotential;
+use dressing::spectral::potential::{ExoticOscillator, PseudoMathieu};
+use dressing::spectral::Potential;
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+/// A potential read from a problem file, with a one-line description.
+#[derive(Clone)]
+pub struct PotentialSpec {
+    /// The potential.
+    pub potential: Arc<dyn Potential>,
+    /// What it is, for reports.
+    pub description: String,
+    /// The closed-form oscillator, when it is one (its levels have a dedicated method).
+    pub oscillator: Option<ExoticOscillator>,
+}
+
+impl std::fmt::Debug for PotentialSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "PotentialSpec({})", self.description)
+    }
+}
+
+fn number(file: &Path, key: &str, v: &toml::Value) -> Result<f64, UserError> {
+    let x = match v {
+        toml::Value::Integer(i) => *i as f64,
+        toml::Value::Float(f) => *f,
+        _ => {
+            return Err(UserError::field(
+                file,
+                &format!("potential.{key}"),
+                format!("must be a number, found {}", v.type_str()),
+            ))
+        }
+    };
+    if !x.is_finite() {
+        return Err(UserError::field(
+            file,
+            &format!("potential.{key}"),
+            "is not a finite number",
+        ));
+    }
+    Ok(x)
+}
+
+fn named_params(
+    file: &Path,
+    t: &toml::Table,
+    allowed: &[(&str, Option<f64>)],
+) -> Result<BTreeMap<String, f64>, UserError> {
+    let mut out = BTreeMap::new();
+    for (k, v) in t {
+        if k == "name" {
+            continue;
+        }
+        if !allowed.iter().any(|(a, _)| a == k) {
+            let names: Vec<&str> = allowed.iter().map(|(a, _)| *a).collect();
+            return Err(UserError::field(
+                file,
+                &format!("potential.{k}"),
+                format!(
+                    "unknown parameter; this potential takes {}",
+                    names.join(", ")
+                ),
+            ));
+        }
+        out.insert(k.clone(), number(file, k, v)?);
+    }
+    for (a, default) in allowed {
+        if !out.contains_key(*a) {
+            match default {
+                Some(v) => {
+                    out.insert(a.to_string(), *v);
+                }
+                None => {
+                    return Err(UserError::field(
+                        file,
+                        &format!("potential.{a}"),
+                        "is required for this potential",
+                    ))
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Read a `[potential]` table.
+pub fn load(file: &Path, t: &toml::Table) -> Result<PotentialSpec, UserError> {
+    if let Some(name) = t.get("name") {
+        let name = name
+            .as_str()
+            .ok_or_else(|| UserError::field(file, "potential.name", "must be a string"))?;
+        return match name {
+            "pseudo-mathieu" => {
+                let p = named_params(file, t, &[("A", Some(1.0))])?;
+                let a = p["A"];
+                Ok(PotentialSpec {
+                    potential: Arc::new(PseudoMathieu { a }),
+                    description: format!("pseudo-Mathieu potential (A), A = {a}"),
+                    oscillator: None,
+                })
+            }
+            "exotic-oscillator" => {
+                let p = named_params(
+                    file,
+                    t,
+                    &[
+                        ("alpha", None),
+                        ("k", None),
+                        ("gamma", Some(0.0)),
+                        ("phase", Some(0.0)),
+                    ],
+                )?;
+                let (alpha, k, gamma, phase) = (p["alpha"], p["k"], p["gamma"], p["phase"]);
+                if alpha <= 0.0 {
+                    return Err(UserError::field(
+                        file,
+                        "potential.alpha",
+                        "must be positive",
+                    ));
+                }
+                let omega0 = (gamma / alpha).atan();
+                let osc = ExoticOscillator {
+                    alpha,
+                    k,
+                    omega0,
+                    omega1: omega0 + phase,
+                };
+                Ok(PotentialSpec {
+                    potential: Arc::new(osc),
+                    description: format!(
+                        "exotic oscillator (pot2), alpha = {alpha}, k = {k}, gamma = {gamma}, \
+                         omega1 - omega0 = {phase}"
+                    ),
+                    oscillator: Some(osc),
+                })
+            }
+            other => Err(UserError::field(
+                file,
+                "potential.name",
+                format!(
+                    "unknown potential \"{other}\"; the named potentials are pseudo-mathieu and \
+                     exotic-oscillator (or give U as expressions)"
+                ),
+            )),
+        };
+    }
+    let u = t.get("U").ok_or_else(|| {
+        UserError::field(
+            file,
+            "potential.U",
+            "give either name = \"...\" or U as an array of rows of expressions in x",
+        )
+    })?;
+    let rows: Vec<Vec<String>> = match u.as_array() {
+        Some(rows) => rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                r.as_array()
+                    .ok_or_else(|| {
+                        UserError::field(
+                            file,
+                            &format!("potential.U[{}]", i + 1),
+                            "must be an array",
+                        )
+                    })?
+                    .iter()
+                    .enumerate()
+                    .map(|(j, e)| match e {
+                        toml::Value::String(s) => Ok(s.clone()),
+                        toml::Value::Integer(v) => Ok(v.to_string()),
+                        toml::Value::Float(v) => Ok(format!("{v:e}")),
+                        _ => Err(UserError::field(
+                            file,
+                            &format!("potential.U[{}][{}]", i + 1, j + 1),
+                            "must be an expression string or a number",
+                        )),
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        None => {
+            return Err(UserError::field(
+                file,
+                "potential.U",
+                "must be an array of rows",
+            ))
+        }
+    };
+    let mut params = BTreeMap::new();
+    for (k, v) in t {
+        if k == "U" || k == "period" {
+            continue;
+        }
+        params.insert(
+            k.clone(),
+            number(file, k, v).map_err(|_| {
+                UserError::field(
+                    file,
+                    &format!("potential.{k}"),
+                    "unknown key: besides U and period, the keys of [potential] are numeric \
+                 parameters of the expressions",
+                )
+            })?,
+        );
+    }
+    let period = match t.get("period") {
+        None => None,
+        Some(toml::Value::String(s)) => {
+            let e = ExprPotential::parse(file, &[vec![s.clone()]], &params, None).map_err(|e| {
+                UserError {
+                    field: Some("potential.period".into()),
+                    ..e
+                }
+            })?;
+            Some(e.eval(0.0)[(0, 0)].re)
+        }
+        Some(v) => Some(number(file, "period", v)?),
+    };
+    if let Some(p) = period {
+        if !(p.is_finite() && p > 0.0) {
+            return Err(UserError::field(
+                file,
+                "potential.period",
+                format!("must be positive, found {p}"),
+            ));
+        }
+    }
+    let pot = ExprPotential::parse(file, &rows, &params, period)?;
+    let d = pot.dim();
+    Ok(PotentialSpec {
+        description: format!(
+            "user-written {d}×{d} potential{}",
+            period.map(|p| format!(", period {p}")).unwrap_or_default()
+        ),
+        potential: Arc::new(pot),
+        oscillator: None,
+    })
+}
