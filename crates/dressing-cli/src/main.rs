@@ -9,6 +9,7 @@ mod load;
 mod output;
 mod potential;
 mod problem;
+mod progress;
 mod simulate;
 mod spectrum;
 

@@ -6,7 +6,7 @@ use crate::load::{self, System};
 use crate::output::json_num;
 use dressing::ode::magnus::MagnusOrder;
 use dressing::spectral::algebraic::AlgebraicSpectrum;
-use dressing::spectral::bands::{band_structure, BandOptions, BandStructure};
+use dressing::spectral::bands::{band_structure_with_progress, BandOptions, BandStructure};
 use dressing::spectral::discrete::{galerkin_levels, oscillator_levels, GalerkinOptions, Level};
 use dressing::spectral::floquet::Monodromy;
 use dressing::spectral::solution::SolutionPotential;
@@ -282,14 +282,17 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
             run.est
         );
         if let Some((lo, hi)) = window {
-            let bs = band_structure(
+            let bar = crate::progress::Bar::new("scanning λ");
+            let bs = band_structure_with_progress(
                 &run.mono,
                 Some(pot.as_ref()),
                 lo,
                 hi,
                 &BandOptions::default(),
+                &|n, total| bar.set(n, total),
             )
             .map_err(|e| UserError::file(file, e))?;
+            bar.finish();
             text += &format!("bands on [{lo}, {hi}]:\n");
             for b in &bs.bands {
                 text += &format!(

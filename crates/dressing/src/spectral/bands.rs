@@ -222,6 +222,19 @@ pub fn band_structure(
     hi: f64,
     opts: &BandOptions,
 ) -> Result<BandStructure, BandError> {
+    band_structure_with_progress(mono, potential, lo, hi, opts, &|_, _| {})
+}
+
+/// [`band_structure`] reporting progress: `progress(done, total)` is called (from any thread)
+/// as the grid samples are evaluated.
+pub fn band_structure_with_progress(
+    mono: &Monodromy,
+    potential: Option<&dyn Potential>,
+    lo: f64,
+    hi: f64,
+    opts: &BandOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<BandStructure, BandError> {
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
         return Err(BandError::Window(lo, hi));
     }
@@ -239,8 +252,17 @@ pub fn band_structure(
         x = (x + step).min(hi);
         grid.push(x);
     }
-    let samples: Result<Vec<Sample>, FloquetError> =
-        grid.par_iter().map(|&l| sample(mono, l)).collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = grid.len();
+    let samples: Result<Vec<Sample>, FloquetError> = grid
+        .par_iter()
+        .map(|&l| {
+            let s = sample(mono, l);
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(n, total);
+            s
+        })
+        .collect();
     let mut samples = samples?;
     let mut evals = samples.len();
 
