@@ -34,11 +34,15 @@ fn integrate<S: OdeSystem>(sys: &mut S, y0: &[f64], x_end: f64, rtol: f64) -> Ve
         .y
 }
 
+/// Largest change of any invariant, relative to the size of the terms that form it
+/// (`max(|I(0)|, scale)`): the integration error of an invariant is a multiple of rtol times
+/// that size, whereas an invariant that is small by cancellation would inflate a purely
+/// relative measure (e.g. tr P³ of a P with nearly symmetric spectrum).
 fn max_drift(a: &[Invariant], b: &[Invariant]) -> (f64, String) {
     let mut worst = (0.0, String::new());
     for (i, j) in a.iter().zip(b) {
         assert_eq!(i.name, j.name);
-        let r = i.rel_change(j.value);
+        let r = (j.value - i.value).norm() / i.value.norm().max(i.scale).max(f64::MIN_POSITIVE);
         if r > worst.0 {
             worst = (r, i.name.clone());
         }
@@ -56,7 +60,7 @@ fn invariant_tol(rtol: f64) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(11), ..ProptestConfig::default() })]
 
     /// α = 0: every state-dependent coefficient of det(𝓛 + λI) and tr(C^k F) are constant.
     #[test]

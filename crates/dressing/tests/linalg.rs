@@ -148,7 +148,7 @@ const RESIDUAL_TOL: f64 = 1e-13;
 // ---------------------------------------------------------------------------------------------
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, rng_seed: proptest::test_runner::RngSeed::Fixed(12), ..ProptestConfig::default() })]
 
     #[test]
     fn prop_sylvester_residual_is_round_off((c, r) in sized_pair(8)) {
@@ -607,7 +607,7 @@ fn deg3_tol(d: usize) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, rng_seed: proptest::test_runner::RngSeed::Fixed(12), ..ProptestConfig::default() })]
 
     #[test]
     fn prop_commutators_match_definition((a, b, _c, s) in sized_triple()) {

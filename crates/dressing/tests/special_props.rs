@@ -20,7 +20,7 @@ fn any_m() -> impl Strategy<Value = f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
+    #![proptest_config(ProptestConfig { cases: 512, rng_seed: proptest::test_runner::RngSeed::Fixed(13), ..ProptestConfig::default() })]
 
     /// sn² + cn² = 1 and dn² + m sn² = 1 (DLMF 22.6.1), |u| ≤ 100, any m. Each side is a sum
     /// of two products of values with ≤ 5-ulp errors: ≤ 8ε relative to the terms' size.
@@ -116,7 +116,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(13), ..ProptestConfig::default() })]
 
     /// ERRATA item 11 along random solutions of (phieq): I = r'² + w² − 4k²r² is the same at
     /// x and at 0 (k ∈ [0.2, 2], |γ| ∈ [0.02, 2] of either sign, |x| ≤ 80). I = O(|φ|⁴)

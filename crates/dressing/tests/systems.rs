@@ -44,7 +44,7 @@ fn rel(a: &CMat, b: &CMat) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(14), ..ProptestConfig::default() })]
 
     /// The derivative solves (fbtop): CF' + F'C − [C, F² + B] − 2αC = 0 and B' = [B, F],
     /// to round-off (the Sylvester solve is backward stable; ‖C‖ ≈ 1.5, so 1e-12 relative
