@@ -3,7 +3,8 @@
 use crate::error::UserError;
 use crate::load::{self, System};
 use crate::output::{csv_num, json_num, write_atomic};
-use dressing::trajectory::{run, Method, RunSpec, Trajectory};
+use dressing::splitting::{ChainIsospectral, IsospectralOrder, SplittingOrder, TopSplitting};
+use dressing::trajectory::{run, run_stepper, Method, RunSpec, Trajectory};
 use num_complex::Complex64;
 use serde_json::json;
 use std::path::PathBuf;
@@ -53,16 +54,34 @@ fn spec_from(args: &SimulateArgs, prob: &load::Problem) -> Result<RunSpec, UserE
         .clone()
         .or(it.method.clone())
         .unwrap_or_else(|| "dop853".into());
-    let method = match method_name.to_ascii_lowercase().as_str() {
+    let step = args.step.or(it.step);
+    let lower = method_name.to_ascii_lowercase();
+    let method = match lower.as_str() {
         "dop853" => Method::Dop853 {
             rtol: args.rtol.or(it.rtol).unwrap_or(1e-12),
             atol: args.atol.or(it.atol).unwrap_or(1e-14),
         },
         "rk4" => Method::Rk4 {
-            step: args.step.or(it.step).unwrap_or(1e-3),
+            step: step.unwrap_or(1e-3),
+        },
+        "strang" | "split2" | "split4" | "split6" | "split8" => Method::Splitting {
+            order: if lower == "strang" {
+                2
+            } else {
+                lower[5..].parse().expect("digit")
+            },
+            step: step.unwrap_or(1e-2),
+        },
+        "isospectral4" | "isospectral8" => Method::Isospectral {
+            order: lower[11..].parse().expect("digit"),
+            step: step.unwrap_or(1e-2),
         },
         other => {
-            let e = format!("unknown method \"{other}\"; the methods are dop853 and rk4");
+            let e = format!(
+                "unknown method \"{other}\"; the methods are dop853, rk4, the Lie–Poisson \
+                 splittings of the top strang (= split2), split4, split6, split8, and the \
+                 isospectral methods of the chain with alpha = 0 isospectral4, isospectral8"
+            );
             return Err(if args.method.is_some() {
                 UserError::usage(e)
             } else {
@@ -114,6 +133,55 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
     let spec = spec_from(args, &prob)?;
     let t0 = Instant::now();
     let (traj, kind, dim, complex) = match prob.system.clone() {
+        System::Chain(ch, s) if matches!(spec.method, Method::Isospectral { .. }) => {
+            let Method::Isospectral { order, .. } = spec.method else {
+                unreachable!()
+            };
+            if ch.alpha() != Complex64::new(0.0, 0.0) {
+                return Err(method_error(
+                    args,
+                    "the isospectral methods need alpha = 0 (B' = [B, F] with the Lax form (lax2))",
+                ));
+            }
+            let y0 = s.pack();
+            let complex =
+                is_complex_chain(&ch.c().iter().copied().collect::<Vec<_>>(), ch.alpha(), &y0);
+            let ord = IsospectralOrder::from_order(order)
+                .map_err(|e| method_error(args, &e.to_string()))?;
+            let mut stepper = ChainIsospectral::new(ch.c().clone(), ch.alpha(), ord)
+                .map_err(|e| UserError::field(&args.problem, "chain.C", e))?;
+            let d = ch.dim();
+            let traj = run_stepper(&ch, &y0, &spec, &mut |y, x0, h, n, every, obs| {
+                stepper.integrate_every(y, x0, h, n, every, obs)
+            });
+            (traj, "chain (fbtop)", d, complex)
+        }
+        System::Top(top, s) if matches!(spec.method, Method::Splitting { .. }) => {
+            let Method::Splitting { order, .. } = spec.method else {
+                unreachable!()
+            };
+            let ord = SplittingOrder::from_order(order)
+                .map_err(|e| method_error(args, &e.to_string()))?;
+            let mut stepper = TopSplitting::new(top.j().to_vec(), ord, top.with_frame())
+                .map_err(|e| UserError::field(&args.problem, "top.J", e))?;
+            let y0 = top.pack(&s);
+            let d = top.dim();
+            let traj = run_stepper(&top, &y0, &spec, &mut |y, x0, h, n, every, obs| {
+                stepper.integrate_every(y, x0, h, n, every, obs)
+            });
+            (traj, "top (Bog2)", d, false)
+        }
+        _ if matches!(
+            spec.method,
+            Method::Splitting { .. } | Method::Isospectral { .. }
+        ) =>
+        {
+            return Err(method_error(
+                args,
+                "the splitting methods (strang, split4/6/8) apply to a [top], the isospectral \
+                 methods (isospectral4/8) to a [chain] with alpha = 0",
+            ));
+        }
         System::Chain(mut ch, s) => {
             let y0 = s.pack();
             let complex =
@@ -191,6 +259,19 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
     Ok(summary)
 }
 
+/// An error about the integration method (from the command line or the file).
+fn method_error(args: &SimulateArgs, msg: &str) -> UserError {
+    if args.method.is_some() {
+        UserError {
+            file: None,
+            field: Some("--method".into()),
+            message: msg.to_string(),
+        }
+    } else {
+        UserError::field(&args.problem, "integrate.method", msg)
+    }
+}
+
 fn is_complex_chain(c: &[Complex64], alpha: Complex64, y0: &[f64]) -> bool {
     alpha.im != 0.0
         || c.iter().any(|z| z.im != 0.0)
@@ -248,6 +329,12 @@ fn method_name(spec: &RunSpec) -> String {
     match spec.method {
         Method::Dop853 { rtol, atol } => format!("dop853 (rtol {rtol:e}, atol {atol:e})"),
         Method::Rk4 { step } => format!("rk4 (step {step:e})"),
+        Method::Splitting { order, step } => {
+            format!("Lie–Poisson splitting of order {order} (step {step:e})")
+        }
+        Method::Isospectral { order, step } => {
+            format!("isospectral method of order {order} (step {step:e})")
+        }
     }
 }
 

@@ -613,3 +613,80 @@ fn simulate_text_cmd(cmd: &str, text: &str, extra: &[&str]) -> (i32, String, Str
         String::from_utf8_lossy(&o.stderr).into_owned(),
     )
 }
+
+// ---- structure-preserving methods ----
+
+#[test]
+fn splitting_methods_keep_the_casimirs_of_the_top() {
+    let p = root().join("examples/top-3d.toml");
+    for m in ["strang", "split4", "split6", "split8"] {
+        let o = run(&[
+            "simulate",
+            p.to_str().unwrap(),
+            "--method",
+            m,
+            "--step",
+            "0.01",
+            "--x-end",
+            "50",
+            "--json",
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{m}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let names = v["invariants"]["names"].as_array().unwrap();
+        let drift = v["invariants"]["max_rel_drift"].as_array().unwrap();
+        for (n, d) in names.iter().zip(drift) {
+            let (n, d) = (n.as_str().unwrap(), d.as_f64().unwrap());
+            if n.starts_with("tr(P^") {
+                // conjugations by rotations and a kick that leaves P alone: spec P is kept to
+                // round-off (5000 steps of a few ulps each, growing like √N)
+                assert!(d < 1e-12, "{m}: {n} drifts by {d:e}");
+            }
+        }
+        assert_eq!(v["steps"], 5000);
+    }
+}
+
+#[test]
+fn isospectral_method_keeps_spec_b() {
+    let p = root().join("examples/chain-jordan.toml");
+    let o = run(&[
+        "simulate",
+        p.to_str().unwrap(),
+        "--method",
+        "isospectral8",
+        "--step",
+        "0.01",
+        "--json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let names = v["invariants"]["names"].as_array().unwrap();
+    let drift = v["invariants"]["max_rel_drift"].as_array().unwrap();
+    for (n, d) in names.iter().zip(drift) {
+        if n.as_str().unwrap().contains("c[mu^0 ") {
+            assert!(d.as_f64().unwrap() < 1e-12, "{n} drifts by {d}");
+        }
+    }
+}
+
+#[test]
+fn structure_preserving_methods_on_the_wrong_system() {
+    let (st, _, err) = simulate_text(CHAIN_OK, &["--method", "split4"]);
+    assert_user_error(st, &err, &["option `--method`", "apply to a [top]"]);
+    let (st, _, err) = simulate_text(TOP_OK, &["--method", "isospectral4"]);
+    assert_user_error(st, &err, &["option `--method`", "[chain] with alpha = 0"]);
+    let text = CHAIN_OK.replace("alpha = 0", "alpha = 0.5");
+    let (st, _, err) = simulate_text(&text, &["--method", "isospectral4"]);
+    assert_user_error(st, &err, &["option `--method`", "alpha = 0"]);
+}

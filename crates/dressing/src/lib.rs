@@ -18,6 +18,7 @@
 //! - [`lax`]: the Lax matrix (lax), the spectral-curve polynomial (specC) and invariants.
 //! - [`trajectory`]: sampled runs of any of the systems with their invariants followed.
 //! - [`special`]: Jacobi elliptic functions, Weber (parabolic cylinder) and Hermite functions.
+//! - [`spectral`]: spectra of L = −D² + U(x): potentials, Floquet bands, discrete levels.
 //! - [`splitting`]: structure-preserving integrators (Lie–Poisson splitting of the top,
 //!   isospectral steps of the chain).
 
@@ -28,7 +29,8 @@ pub mod lax;
 pub mod linalg;
 pub mod ode;
 pub mod satellite;
+pub mod special;
+pub mod spectral;
+pub mod splitting;
 pub mod top;
 pub mod trajectory;
-pub mod special;
-pub mod splitting;

@@ -39,6 +39,35 @@ pub enum Method {
         /// The step length.
         step: f64,
     },
+    /// The Lie–Poisson splitting of the top (Bog2) of [`crate::splitting::TopSplitting`]
+    /// (order 2, 4, 6 or 8), fixed step; run with [`run_stepper`].
+    Splitting {
+        /// Order of the composition.
+        order: usize,
+        /// The step length.
+        step: f64,
+    },
+    /// The isospectral method of the chain (fbtop) with α = 0 of
+    /// [`crate::splitting::ChainIsospectral`] (order 4 or 8), fixed step; run with
+    /// [`run_stepper`].
+    Isospectral {
+        /// Order of the method.
+        order: usize,
+        /// The step length.
+        step: f64,
+    },
+}
+
+impl Method {
+    /// The fixed step of a fixed-step method.
+    pub fn fixed_step(&self) -> Option<f64> {
+        match *self {
+            Method::Dop853 { .. } => None,
+            Method::Rk4 { step }
+            | Method::Splitting { step, .. }
+            | Method::Isospectral { step, .. } => Some(step),
+        }
+    }
 }
 
 /// What to integrate: the interval, the method and the output spacing.
@@ -120,7 +149,9 @@ impl RunSpec {
                     });
                 }
             }
-            Method::Rk4 { step } => {
+            Method::Rk4 { step }
+            | Method::Splitting { step, .. }
+            | Method::Isospectral { step, .. } => {
                 let xmax = self.x_start.abs().max(self.x_end.abs());
                 let bad = !(step.is_finite() && step > 0.0)
                     || xmax + step == xmax
@@ -312,6 +343,11 @@ pub fn run<D: Dynamics + Clone>(sys: &mut D, y0: &[f64], spec: &RunSpec) -> Traj
             rec.traj.stats.rhs_evals = 4 * rec.traj.stats.steps;
             out.map(|_| ())
         }
+        Method::Splitting { .. } | Method::Isospectral { .. } => Err(OdeError::InvalidOption(
+            "the structure-preserving methods are run by trajectory::run_stepper with their \
+             own integrator"
+                .to_string(),
+        )),
     };
     let mut traj = rec.traj;
     if let Err(e) = result {
@@ -441,4 +477,74 @@ impl Dynamics for Satellite {
     fn kind(&self) -> &'static str {
         "satellite"
     }
+}
+
+/// The signature of a fixed-step integrator for [`run_stepper`]:
+/// `integrate(y0, x0, h, n_steps, every, observer)` calling `observer(n, x, y)` after every
+/// `every`-th step and the last, returning the final state.
+pub type Stepper<'a> = dyn FnMut(
+        &[f64],
+        f64,
+        f64,
+        usize,
+        usize,
+        &mut dyn FnMut(usize, f64, &[f64]) -> Control,
+    ) -> Result<Vec<f64>, crate::splitting::SplittingError>
+    + 'a;
+
+/// Run a fixed-step structure-preserving integrator ([`crate::splitting`]) over `spec`,
+/// sampling like [`run`]: the step is shortened so that it divides the interval, and the
+/// output points are every `round(output_step / h)` steps.
+pub fn run_stepper<D: Dynamics + Clone>(
+    sys: &D,
+    y0: &[f64],
+    spec: &RunSpec,
+    integrate: &mut Stepper<'_>,
+) -> Trajectory {
+    let initial = sys.invariants(spec.x_start, y0);
+    let n_inv = initial.len();
+    let mut rec = Recorder {
+        sys,
+        traj: Trajectory {
+            coordinate_names: sys.coordinate_names(),
+            initial,
+            xs: Vec::new(),
+            states: Vec::new(),
+            invariants: Vec::new(),
+            max_drift_each: vec![0.0; n_inv],
+            x_reached: spec.x_start,
+            stop: None,
+            stats: RunStats::default(),
+        },
+        grid: Vec::new(),
+        next: 0,
+    };
+    rec.record(spec.x_start, y0);
+    let step = spec.method.fixed_step().unwrap_or(spec.output_step);
+    let len = spec.x_end - spec.x_start;
+    let n = ((len.abs() / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    let h = len / n as f64;
+    let every = ((spec.output_step / h.abs()).round() as usize).max(1);
+    let mut x_last = spec.x_start;
+    let result = integrate(y0, spec.x_start, h, n, every, &mut |k, x, y| {
+        rec.traj.stats.steps = k;
+        rec.record(if k == n { spec.x_end } else { x }, y);
+        rec.traj.x_reached = x;
+        x_last = x;
+        Control::Continue
+    });
+    let mut traj = rec.traj;
+    traj.stats.steps = n;
+    if let Err(e) = result {
+        traj.stats.steps = traj.xs.len().saturating_sub(1) * every;
+        let err = match e {
+            crate::splitting::SplittingError::Diverged { x, .. } => OdeError::NonFinite { x },
+            other => OdeError::InvalidOption(other.to_string()),
+        };
+        traj.x_reached = x_last;
+        traj.stop = Some(err);
+    } else {
+        traj.x_reached = spec.x_end;
+    }
+    traj
 }

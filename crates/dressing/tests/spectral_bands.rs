@@ -76,9 +76,30 @@ fn pseudo_mathieu_bands_edges_and_closed_gaps() {
             "A = {a} (est {est:e}): got {got:?}, want {want_gaps:?}"
         );
         for ((gl, gk), (wl, wk)) in got.iter().zip(&want_gaps) {
-            // a tangency is located by minimisation: error ~ √(noise/curvature) ≈ 1e-7
-            assert!((gl - wl).abs() < 1e-6, "A = {a}: closed gap {gl} vs {wl}");
+            // located as a double eigenvalue of Hill's matrix: good to ~1e-12
+            assert!((gl - wl).abs() < 1e-9, "A = {a}: closed gap {gl} vs {wl}");
             assert_eq!(gk, wk);
         }
     }
+}
+
+/// The paper's critical amplitude A = 2: two closed gaps in the first band, at ρ = 1 and ρ = 2,
+/// λ = 2 − 2√2 (periodic) and λ = 5 − 2√5 (antiperiodic); the bottom edge λ = −1, where the
+/// resonance and the antiperiodic edge coincide, is reported once.
+#[test]
+fn pseudo_mathieu_at_the_critical_amplitude() {
+    let u = PseudoMathieu { a: 2.0 };
+    let (mono, _) = Monodromy::converged(&u, MagnusOrder::Six, &[-3.0, 12.0], 1e-14).unwrap();
+    let bs = band_structure(&mono, Some(&u), -3.0, 12.0, &BandOptions::default()).unwrap();
+    assert_eq!(bs.edges.len(), 2, "{:#?}", bs.edges);
+    assert!((bs.edges[0].lambda + 1.0).abs() < 1e-8);
+    assert_eq!((bs.edges[0].mult_below, bs.edges[0].mult_above), (0, 2));
+    assert!((bs.edges[1].lambda - 3.0).abs() < 1e-10);
+    assert_eq!((bs.edges[1].mult_below, bs.edges[1].mult_above), (2, 4));
+    let first: Vec<_> = bs.closed_gaps.iter().filter(|g| g.lambda < 3.0).collect();
+    assert_eq!(first.len(), 2, "{first:?}");
+    assert!((first[0].lambda - (2.0 - 2.0 * 2f64.sqrt())).abs() < 1e-9);
+    assert_eq!(first[0].kind, EdgeKind::Periodic);
+    assert!((first[1].lambda - (5.0 - 2.0 * 5f64.sqrt())).abs() < 1e-9);
+    assert_eq!(first[1].kind, EdgeKind::Antiperiodic);
 }

@@ -32,15 +32,27 @@ fn floquet_and_algebraic_routes_agree_on_random_2d_tops() {
             // a solution too close to the separatrix has a period beyond the search range
             Err(_) => continue,
         };
-        let (mono, est) = Monodromy::converged(&pot, MagnusOrder::Six, &[-40.0, 40.0], 1e-13).unwrap();
+        let (mono, est) =
+            Monodromy::converged(&pot, MagnusOrder::Six, &[-40.0, 40.0], 1e-13).unwrap();
         let bs = band_structure(&mono, None, -40.0, 40.0, &BandOptions::default()).unwrap();
         let ae = alg.edges(-40.0, 40.0);
-        assert_eq!(bs.edges.len(), ae.len(), "J = ({j1}, {j2}), ω = {w}, u = {u}, v = {v}: {:?} vs {:?}", bs.edges, ae);
+        assert_eq!(
+            bs.edges.len(),
+            ae.len(),
+            "J = ({j1}, {j2}), ω = {w}, u = {u}, v = {v}: {:?} vs {:?}",
+            bs.edges,
+            ae
+        );
         for (f, a) in bs.edges.iter().zip(&ae) {
             assert_eq!((f.mult_below, f.mult_above), (a.mult_below, a.mult_above));
             // the Floquet edges come from a dense output at rtol 1e-13 and a monodromy good to
             // `est`; 1e-9 leaves a margin of ~100 over the differences seen (~1e-11)
-            assert!((f.lambda - a.lambda).abs() < 1e-9 * f.lambda.abs().max(1.0), "{} vs {} (est {est:e})", f.lambda, a.lambda);
+            assert!(
+                (f.lambda - a.lambda).abs() < 1e-9 * f.lambda.abs().max(1.0),
+                "{} vs {} (est {est:e})",
+                f.lambda,
+                a.lambda
+            );
         }
         // and the multiplicity agrees at points between the edges
         for k in 0..40 {
@@ -48,7 +60,11 @@ fn floquet_and_algebraic_routes_agree_on_random_2d_tops() {
             if ae.iter().any(|e| (e.lambda - l).abs() < 1e-3) {
                 continue;
             }
-            assert_eq!(mono.analyse(l).unwrap().multiplicity, alg.multiplicity(l), "λ = {l}");
+            assert_eq!(
+                mono.analyse(l).unwrap().multiplicity,
+                alg.multiplicity(l),
+                "λ = {l}"
+            );
         }
         compared += 1;
     }

@@ -289,14 +289,14 @@ pub fn band_structure_with_progress(
     for w in samples.windows(2) {
         let (a, b) = (w[0], w[1]);
         let mut found = false;
-        for k in 0..3 {
+        for (k, kind) in KINDS.iter().enumerate() {
             if sign_change(a.f[k], b.f[k]) {
                 found = true;
                 if a.mult != b.mult {
                     let (l, err) = refine(mono, k, a, b, opts.edge_tol, &mut evals)?;
                     edges.push(Edge {
                         lambda: l,
-                        kind: KINDS[k],
+                        kind: *kind,
                         mult_below: a.mult,
                         mult_above: b.mult,
                         error: err,
@@ -358,7 +358,21 @@ pub fn band_structure_with_progress(
         merged.push(edges[k]);
         k += 1;
     }
-    let edges = merged;
+    // two functions crossing at the same λ (e.g. A = 2 of (A), where the resonance and the
+    // antiperiodic edge coincide at λ = −1) give one edge, reported once
+    let mut edges: Vec<Edge> = Vec::new();
+    for e in merged {
+        if let Some(last) = edges.last() {
+            let res = opts.closed_gap_width * e.lambda.abs().max(1.0);
+            if (e.lambda - last.lambda).abs() < res
+                && e.mult_below == last.mult_below
+                && e.mult_above == last.mult_above
+            {
+                continue;
+            }
+        }
+        edges.push(e);
+    }
     // closed gaps from Hill's method: a periodic or antiperiodic eigenvalue of multiplicity
     // two inside a band (the multiplicity of the spectrum is the same on both sides)
     if let Some(u) = potential {
@@ -373,10 +387,13 @@ pub fn band_structure_with_progress(
                 if w[1] - w[0] > opts.closed_gap_width * scale || l <= lo || l >= hi {
                     continue;
                 }
-                if closed
-                    .iter()
-                    .any(|g: &ClosedGap| (g.lambda - l).abs() < 1e-4 * scale)
+                // a gap already seen as a pair of crossings split by round-off: Hill's double
+                // eigenvalue locates it better (the eigenvalues are good to ~1e-13)
+                if let Some(g) = closed
+                    .iter_mut()
+                    .find(|g| (g.lambda - l).abs() < 1e-4 * scale)
                 {
+                    g.lambda = l;
                     continue;
                 }
                 let delta = 1e-4 * scale;

@@ -485,7 +485,7 @@ pub fn discriminant(p: &[f64]) -> f64 {
         }
     }
     let res = s.determinant();
-    let sign = if (n * (n - 1) / 2) % 2 == 0 {
+    let sign = if (n * (n - 1) / 2).is_multiple_of(2) {
         1.0
     } else {
         -1.0

@@ -11,8 +11,8 @@
 //! - [`discrete`]: discrete spectra of confining potentials by a Hermite–Galerkin method.
 
 pub mod algebraic;
-pub mod discrete;
 pub mod bands;
+pub mod discrete;
 pub mod floquet;
 pub mod hill;
 pub mod potential;

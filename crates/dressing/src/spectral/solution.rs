@@ -103,8 +103,8 @@ fn dense<S: OdeSystem>(sys: &mut S, y0: &[f64], x1: f64) -> Result<DenseSolution
 
 #[derive(Debug, Clone)]
 enum Source {
-    Chain(Chain),
-    Top { top: Top, sqrt_j: Vec<f64> },
+    Chain(Box<Chain>),
+    Top { top: Box<Top>, sqrt_j: Vec<f64> },
 }
 
 /// `U(x)` from a stored solution: (ufb) for the chain, `S(Ω² − Ω' + P)S⁻¹` for the top.
@@ -135,7 +135,7 @@ impl SolutionPotential {
         let sol = dense(&mut t, &y0, period)?;
         let sqrt_j = top.j().iter().map(|v| v.sqrt()).collect();
         let mut pot = SolutionPotential {
-            source: Source::Top { top: t, sqrt_j },
+            source: Source::Top { top: Box::new(t), sqrt_j },
             sol,
             period: Some(period),
             real: true,
@@ -170,7 +170,7 @@ impl SolutionPotential {
             && chain.c().iter().all(|z| z.im == 0.0)
             && y0.iter().skip(1).step_by(2).all(|v| *v == 0.0);
         let mut pot = SolutionPotential {
-            source: Source::Chain(ch),
+            source: Source::Chain(Box::new(ch)),
             sol,
             period,
             real,

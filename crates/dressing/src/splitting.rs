@@ -1,1 +1,0 @@
-//! Geometric integrators (placeholder until the module lands).
