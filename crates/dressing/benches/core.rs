@@ -45,97 +45,12 @@ fn random_cmat(rng: &mut impl Rng, d: usize, scale: f64) -> CMat {
     })
 }
 
-/// Multipliers of the closed-form pseudo-Mathieu monodromy (see tests/spectral_floquet.rs).
-fn exact_pm_monodromy(a: f64, lambda: f64) -> CMat {
-    use dressing::ode::magnus::expm;
-    let c = |v: f64| Complex64::new(v, 0.0);
-    let mut k = CMat::zeros(4, 4);
-    k[(0, 2)] = c(1.0);
-    k[(1, 3)] = c(1.0);
-    k[(2, 0)] = c(a - (lambda - 1.0));
-    k[(3, 1)] = c(-a - (lambda - 1.0));
-    k[(2, 3)] = c(2.0);
-    k[(3, 2)] = c(-2.0);
-    let g = |x: f64| {
-        let (s, co) = x.sin_cos();
-        let rt = [[co, -s], [s, co]];
-        let drt = [[-s, -co], [co, -s]];
-        let mut g = CMat::zeros(4, 4);
-        for i in 0..2 {
-            for j in 0..2 {
-                g[(i, j)] = c(rt[i][j]);
-                g[(2 + i, j)] = c(drt[i][j]);
-                g[(2 + i, 2 + j)] = c(rt[i][j]);
-            }
-        }
-        g
-    };
-    let pi = std::f64::consts::PI;
-    g(pi) * expm(&(k * c(pi))) * g(0.0).try_inverse().unwrap()
-}
-
-/// Largest distance from each multiplier of `a` to the nearest of `b`.
-fn multiplier_error(a: &CMat, b: &CMat) -> f64 {
-    let ea = dressing::linalg::eigenvalues(a).unwrap();
-    let eb = dressing::linalg::eigenvalues(b).unwrap();
-    ea.iter()
-        .map(|x| {
-            eb.iter()
-                .map(|y| (x - y).norm() / y.norm().max(1.0))
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max)
-}
-
-fn monodromy_throughput(want: &dyn Fn(&str) -> bool) {
-    use dressing::ode::magnus::MagnusOrder;
-    use dressing::spectral::floquet::Monodromy;
-    use dressing::spectral::potential::PseudoMathieu;
-    let a = 3.0;
-    let u = PseudoMathieu { a };
-    let lambdas: Vec<f64> = (0..200).map(|k| -3.0 + 33.0 * k as f64 / 199.0).collect();
-    for (order, name) in [
-        (MagnusOrder::Four, "magnus4"),
-        (MagnusOrder::Six, "magnus6"),
-    ] {
-        let case = format!("pseudo-Mathieu monodromy {name}");
-        if !want(&case) {
-            continue;
-        }
-        for n in [16usize, 32, 64, 128] {
-            let mono = Monodromy::new(&u, order, n).unwrap();
-            let err = lambdas
-                .iter()
-                .map(|&l| {
-                    let z = Complex64::new(l, 0.0);
-                    multiplier_error(&mono.matrix(z), &exact_pm_monodromy(a, l))
-                })
-                .fold(0.0, f64::max);
-            let mut k = 0;
-            let t = time_per_call(
-                || {
-                    let l = lambdas[k % lambdas.len()];
-                    k += 1;
-                    black_box(mono.matrix(Complex64::new(l, 0.0)));
-                },
-                7,
-            );
-            println!(
-                "| {case}, {n} steps, λ ∈ [-3, 30] | {:.1} µs per λ ({:.0} λ/s), max multiplier error {err:.1e} |",
-                t * 1e6,
-                1.0 / t
-            );
-        }
-    }
-}
-
 fn main() {
     let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with('-'));
     let want = |name: &str| filter.as_ref().is_none_or(|f| name.contains(f.as_str()));
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     println!("| case | time per call |");
     println!("|---|---|");
-    monodromy_throughput(&want);
     for d in [2usize, 3, 4, 8, 16, 32, 64] {
         let name = format!("fbtop rhs d={d}");
         if !want(&name) {

@@ -5,7 +5,7 @@
 //! `cargo run --release -p dressing --example monodromy_throughput -- A LMIN LMAX COUNT`
 
 use dressing::linalg::{eigenvalues, CMat};
-use dressing::ode::magnus::{expm, MagnusOrder};
+use dressing::ode::magnus::MagnusOrder;
 use dressing::spectral::floquet::Monodromy;
 use dressing::spectral::potential::PseudoMathieu;
 use num_complex::Complex64;
@@ -14,33 +14,6 @@ use std::time::Instant;
 
 fn c(v: f64) -> Complex64 {
     Complex64::new(v, 0.0)
-}
-
-/// The closed-form monodromy of (A): φ = Rψ turns (A) into (mat) with constant coefficients.
-fn exact(a: f64, lambda: f64) -> CMat {
-    let mut k = CMat::zeros(4, 4);
-    k[(0, 2)] = c(1.0);
-    k[(1, 3)] = c(1.0);
-    k[(2, 0)] = c(a - (lambda - 1.0));
-    k[(3, 1)] = c(-a - (lambda - 1.0));
-    k[(2, 3)] = c(2.0);
-    k[(3, 2)] = c(-2.0);
-    let g = |x: f64| {
-        let (s, co) = x.sin_cos();
-        let rt = [[co, -s], [s, co]];
-        let drt = [[-s, -co], [co, -s]];
-        let mut g = CMat::zeros(4, 4);
-        for i in 0..2 {
-            for j in 0..2 {
-                g[(i, j)] = c(rt[i][j]);
-                g[(2 + i, j)] = c(drt[i][j]);
-                g[(2 + i, 2 + j)] = c(rt[i][j]);
-            }
-        }
-        g
-    };
-    let pi = std::f64::consts::PI;
-    g(pi) * expm(&(k * c(pi))) * g(0.0).try_inverse().expect("invertible")
 }
 
 fn multiplier_error(m: &CMat, e: &CMat) -> f64 {
@@ -70,8 +43,11 @@ fn main() {
     let lambdas: Vec<f64> = (0..count)
         .map(|k| lo + (hi - lo) * (k as f64 + golden) / count as f64)
         .collect();
-    let exact_m: Vec<CMat> = lambdas.iter().map(|&l| exact(a, l)).collect();
     let u = PseudoMathieu { a };
+    let exact_m: Vec<CMat> = lambdas
+        .iter()
+        .map(|&l| u.monodromy_closed_form(l))
+        .collect();
     for (order, name) in [(MagnusOrder::Four, 4), (MagnusOrder::Six, 6)] {
         for n in [32usize, 64, 128, 256, 512, 1024, 2048] {
             let mono = Monodromy::new(&u, order, n).expect("periodic");

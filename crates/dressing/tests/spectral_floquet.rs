@@ -224,46 +224,13 @@ fn lyapunov_polynomial_of_a_block_diagonal_monodromy() {
     assert!((disc - (r1 - r2).powi(2)).abs() < 1e-13);
 }
 
-/// The exact monodromy of (A): with φ = R(x)ψ, R = [[cos x, sin x], [−sin x, cos x]], (mat)
-/// has constant coefficients, φ'' = −2Ωφ' + (AJ − (λ − 1))φ, so Φ = (φ, φ') = e^{xK}Φ(0).
-/// Mapping back with ψ = Rᵀφ, ψ' = Rᵀ'φ + Rᵀφ' gives M = G(π) e^{πK} G(0)⁻¹.
-pub fn pseudo_mathieu_exact_monodromy(a: f64, lambda: f64) -> CMat {
-    use dressing::ode::magnus::expm;
-    let mut k = CMat::zeros(4, 4);
-    k[(0, 2)] = c(1.0);
-    k[(1, 3)] = c(1.0);
-    // AJ − (λ − 1) with J = diag(1, −1)
-    k[(2, 0)] = c(a - (lambda - 1.0));
-    k[(3, 1)] = c(-a - (lambda - 1.0));
-    // −2Ω with Ω = [[0, −1], [1, 0]]
-    k[(2, 3)] = c(2.0);
-    k[(3, 2)] = c(-2.0);
-    let g = |x: f64| {
-        let (s, co) = x.sin_cos();
-        // Rᵀ and (Rᵀ)'
-        let rt = [[co, -s], [s, co]];
-        let drt = [[-s, -co], [co, -s]];
-        let mut g = CMat::zeros(4, 4);
-        for i in 0..2 {
-            for j in 0..2 {
-                g[(i, j)] = c(rt[i][j]);
-                g[(2 + i, j)] = c(drt[i][j]);
-                g[(2 + i, 2 + j)] = c(rt[i][j]);
-            }
-        }
-        g
-    };
-    let pi = std::f64::consts::PI;
-    g(pi) * expm(&(k * c(pi))) * g(0.0).try_inverse().unwrap()
-}
-
 #[test]
 fn pseudo_mathieu_monodromy_matches_the_closed_form() {
     for a in [0.5, 2.0, 3.0] {
         let u = PseudoMathieu { a };
         let (mono, est) = Monodromy::converged(&u, MagnusOrder::Six, &[-3.0, 30.0], 1e-14).unwrap();
         for l in [-3.0, -0.5, 1.0, 4.3, 12.0, 30.0] {
-            let exact = pseudo_mathieu_exact_monodromy(a, l);
+            let exact = u.monodromy_closed_form(l);
             let m = mono.matrix(c(l));
             let err = (&m - &exact).norm() / exact.norm();
             // the convergence estimate bounds the Magnus error; the closed form itself has the
@@ -273,5 +240,36 @@ fn pseudo_mathieu_monodromy_matches_the_closed_form() {
                 "A = {a}, λ = {l}: {err:e} (est {est:e})"
             );
         }
+    }
+}
+
+#[test]
+fn real_and_complex_exponentials_agree() {
+    use dressing::ode::magnus::{expm, expm_real};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    for n in [1usize, 2, 4, 6] {
+        for scale in [0.01, 0.5, 3.0, 20.0] {
+            let a =
+                nalgebra::DMatrix::<f64>::from_fn(n, n, |_, _| rng.gen_range(-1.0..1.0) * scale);
+            let r = expm_real(&a);
+            let z = expm(&a.map(c));
+            let err = (r.map(c) - &z).norm() / z.norm();
+            // the same algorithm in two arithmetics: round-off of the squarings only
+            assert!(err < 1e-13, "n = {n}, scale = {scale}: {err:e}");
+        }
+    }
+}
+
+#[test]
+fn fixed_size_exponential_agrees() {
+    use dressing::ode::magnus::{expm_fixed, expm_real};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(10);
+    for scale in [0.01, 0.5, 3.0, 20.0] {
+        let a = nalgebra::SMatrix::<f64, 4, 4>::from_fn(|_, _| rng.gen_range(-1.0..1.0) * scale);
+        let f = expm_fixed(&a);
+        let d = expm_real(&nalgebra::DMatrix::from_fn(4, 4, |i, j| a[(i, j)]));
+        let err = (nalgebra::DMatrix::from_fn(4, 4, |i, j| f[(i, j)]) - &d).norm() / d.norm();
+        // same algorithm, LU with partial pivoting in both: round-off only
+        assert!(err < 1e-13, "scale = {scale}: {err:e}");
     }
 }

@@ -14,7 +14,7 @@
 //! The matrix exponential is [`expm`] (scaling and squaring with Padé approximants,
 //! N. J. Higham, SIAM J. Matrix Anal. Appl. 26 (2005) 1179–1193).
 
-use nalgebra::DMatrix;
+use nalgebra::{ComplexField, DMatrix};
 use num_complex::Complex64;
 
 use super::OdeError;
@@ -233,15 +233,131 @@ fn propagate_inner(
 /// Never panics: a matrix with a non-finite entry, a non-square matrix or a singular Padé
 /// denominator gives a NaN-filled result.
 pub fn expm(a: &DMatrix<Complex64>) -> DMatrix<Complex64> {
+    expm_generic(a)
+}
+
+/// [`expm`] for real matrices (the same algorithm in real arithmetic, about four times
+/// cheaper): used for the monodromy of real potentials at real λ.
+pub fn expm_real(a: &DMatrix<f64>) -> DMatrix<f64> {
+    expm_generic(a)
+}
+
+/// [`expm_real`] for fixed-size matrices (no heap allocation): the hot loop of the
+/// monodromy of 2×2 and 3×3 potentials (N = 4, 6).
+pub fn expm_fixed<const N: usize>(
+    a: &nalgebra::SMatrix<f64, N, N>,
+) -> nalgebra::SMatrix<f64, N, N> {
+    type M<const N: usize> = nalgebra::SMatrix<f64, N, N>;
+    let nan = || M::<N>::from_element(f64::NAN);
+    if a.iter().any(|z| !z.is_finite()) {
+        return nan();
+    }
+    #[allow(clippy::excessive_precision)]
+    const THETA: [(usize, f64); 4] = [
+        (3, 1.495_585_217_958_292e-2),
+        (5, 2.539_398_330_063_230e-1),
+        (7, 9.504_178_996_162_932e-1),
+        (9, 2.097_847_961_257_068e0),
+    ];
+    const THETA13: f64 = 5.371_920_351_148_152e0;
+    let norm = a
+        .column_iter()
+        .map(|c| c.iter().map(|z| z.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let pade = |a: &M<N>, m: usize| -> Option<M<N>> {
+        let mut coef = [1.0_f64; 14];
+        for j in 0..m {
+            coef[j + 1] = coef[j] * (m - j) as f64 / ((j + 1) * (2 * m - j)) as f64;
+        }
+        let a2 = a * a;
+        let mut pw = M::<N>::identity();
+        let mut u_sum = M::<N>::zeros();
+        let mut v = M::<N>::zeros();
+        for k in 0..=(m / 2) {
+            v += pw * coef[2 * k];
+            u_sum += pw * coef[2 * k + 1];
+            if k < m / 2 {
+                pw *= a2;
+            }
+        }
+        let u = a * u_sum;
+        let r = solve_fixed(v - u, v + u)?;
+        r.iter().all(|z| z.is_finite()).then_some(r)
+    };
+    for &(m, theta) in &THETA {
+        if norm <= theta {
+            return pade(a, m).unwrap_or_else(nan);
+        }
+    }
+    let s = (norm / THETA13).log2().ceil().max(0.0) as i32;
+    let Some(mut r) = pade(&(a * 2f64.powi(-s)), 13) else {
+        return nan();
+    };
+    for _ in 0..s {
+        r = r * r;
+    }
+    r
+}
+
+/// Solve Q X = P by Gaussian elimination with partial pivoting (fixed size); None if Q is
+/// singular.
+fn solve_fixed<const N: usize>(
+    mut q: nalgebra::SMatrix<f64, N, N>,
+    mut p: nalgebra::SMatrix<f64, N, N>,
+) -> Option<nalgebra::SMatrix<f64, N, N>> {
+    for k in 0..N {
+        let mut piv = k;
+        for i in k + 1..N {
+            if q[(i, k)].abs() > q[(piv, k)].abs() {
+                piv = i;
+            }
+        }
+        if q[(piv, k)] == 0.0 {
+            return None;
+        }
+        if piv != k {
+            q.swap_rows(k, piv);
+            p.swap_rows(k, piv);
+        }
+        let d = q[(k, k)];
+        for i in k + 1..N {
+            let f = q[(i, k)] / d;
+            if f != 0.0 {
+                for j in k..N {
+                    q[(i, j)] -= f * q[(k, j)];
+                }
+                for j in 0..N {
+                    p[(i, j)] -= f * p[(k, j)];
+                }
+            }
+        }
+    }
+    for k in (0..N).rev() {
+        for j in 0..N {
+            let mut acc = p[(k, j)];
+            for i in k + 1..N {
+                acc -= q[(k, i)] * p[(i, j)];
+            }
+            p[(k, j)] = acc / q[(k, k)];
+        }
+    }
+    Some(p)
+}
+
+fn nan_generic<T: ComplexField<RealField = f64> + Copy>(n: usize) -> DMatrix<T> {
+    DMatrix::from_element(n, n, T::from_real(f64::NAN))
+}
+
+fn expm_generic<T: ComplexField<RealField = f64> + Copy>(a: &DMatrix<T>) -> DMatrix<T> {
     let n = a.nrows();
     if a.ncols() != n {
-        return nan_matrix(n.max(a.ncols()));
+        return nan_generic(n.max(a.ncols()));
     }
     if n == 0 {
         return DMatrix::zeros(0, 0);
     }
-    if a.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
-        return nan_matrix(n);
+    if a.iter().any(|z| !z.is_finite()) {
+        return nan_generic(n);
     }
     // θ_m: the largest ‖A‖₁ for which the backward error of r_m is below 2^-53.
     #[allow(clippy::excessive_precision)]
@@ -255,13 +371,13 @@ pub fn expm(a: &DMatrix<Complex64>) -> DMatrix<Complex64> {
     let norm = one_norm(a);
     for &(m, theta) in &THETA {
         if norm <= theta {
-            return pade(a, m).unwrap_or_else(|| nan_matrix(n));
+            return pade(a, m).unwrap_or_else(|| nan_generic(n));
         }
     }
     let s = (norm / THETA13).log2().ceil().max(0.0) as i32;
-    let scaled = a * c(2f64.powi(-s));
+    let scaled = a * T::from_real(2f64.powi(-s));
     let Some(mut r) = pade(&scaled, 13) else {
-        return nan_matrix(n);
+        return nan_generic(n);
     };
     for _ in 0..s {
         r = &r * &r;
@@ -270,15 +386,15 @@ pub fn expm(a: &DMatrix<Complex64>) -> DMatrix<Complex64> {
 }
 
 /// Maximal column sum of absolute values.
-fn one_norm(a: &DMatrix<Complex64>) -> f64 {
+fn one_norm<T: ComplexField<RealField = f64> + Copy>(a: &DMatrix<T>) -> f64 {
     a.column_iter()
-        .map(|col| col.iter().map(|z| z.norm()).sum::<f64>())
+        .map(|col| col.iter().map(|z| z.modulus()).sum::<f64>())
         .fold(0.0, f64::max)
 }
 
 /// Diagonal Padé approximant `r_m(A) = q_m(A)⁻¹ p_m(A)` of `exp` (m odd), with
 /// `p_m(x) = Σ_j c_j x^j`, `c_j = (2m − j)! m! / ((2m)! j! (m − j)!)`, `q_m(x) = p_m(−x)`.
-fn pade(a: &DMatrix<Complex64>, m: usize) -> Option<DMatrix<Complex64>> {
+fn pade<T: ComplexField<RealField = f64> + Copy>(a: &DMatrix<T>, m: usize) -> Option<DMatrix<T>> {
     let n = a.nrows();
     let mut coef = vec![1.0_f64; m + 1];
     for j in 0..m {
@@ -286,12 +402,12 @@ fn pade(a: &DMatrix<Complex64>, m: usize) -> Option<DMatrix<Complex64>> {
     }
     // Even powers A^0, A^2, ..., A^(m-1).
     let a2 = a * a;
-    let mut pw = DMatrix::<Complex64>::identity(n, n);
-    let mut u_sum = DMatrix::<Complex64>::zeros(n, n);
-    let mut v = DMatrix::<Complex64>::zeros(n, n);
+    let mut pw = DMatrix::<T>::identity(n, n);
+    let mut u_sum = DMatrix::<T>::zeros(n, n);
+    let mut v = DMatrix::<T>::zeros(n, n);
     for k in 0..=(m / 2) {
-        v += &pw * c(coef[2 * k]);
-        u_sum += &pw * c(coef[2 * k + 1]);
+        v += &pw * T::from_real(coef[2 * k]);
+        u_sum += &pw * T::from_real(coef[2 * k + 1]);
         if k < m / 2 {
             pw = &pw * &a2;
         }
@@ -300,7 +416,7 @@ fn pade(a: &DMatrix<Complex64>, m: usize) -> Option<DMatrix<Complex64>> {
     let p = &v + &u;
     let q = v - u;
     let r = q.lu().solve(&p)?;
-    if r.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+    if r.iter().any(|z| !z.is_finite()) {
         return None;
     }
     Some(r)

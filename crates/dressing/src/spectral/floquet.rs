@@ -18,7 +18,7 @@
 //! changes of the discriminant of D (DESIGN.md section 3).
 
 use crate::linalg::{self, CMat};
-use crate::ode::magnus::{expm, MagnusOrder};
+use crate::ode::magnus::{expm, expm_fixed, expm_real, MagnusOrder};
 use crate::spectral::Potential;
 use num_complex::Complex64;
 
@@ -168,6 +168,9 @@ pub struct Monodromy {
     period: f64,
     order: MagnusOrder,
     steps: Vec<PolyMat>,
+    /// The real parts of the exponent coefficients, for real potentials (real λ then
+    /// stays in real arithmetic).
+    real_steps: Vec<Vec<nalgebra::DMatrix<f64>>>,
     real: bool,
     symmetric: bool,
 }
@@ -201,12 +204,22 @@ impl Monodromy {
             }
             steps.push(exponent_poly(order, h, &samples));
         }
+        let real = u.is_real();
+        let real_steps = if real {
+            steps
+                .iter()
+                .map(|p| p.coeffs.iter().map(|c| c.map(|z| z.re)).collect())
+                .collect()
+        } else {
+            Vec::new()
+        };
         Ok(Monodromy {
             d,
             period,
             order,
             steps,
-            real: u.is_real(),
+            real_steps,
+            real,
             symmetric: u.is_symmetric(),
         })
     }
@@ -276,16 +289,50 @@ impl Monodromy {
     /// The monodromy matrix M(λ) = Ψ(T), Ψ(0) = I.
     pub fn matrix(&self, lambda: Complex64) -> CMat {
         let n = 2 * self.d;
+        if self.real && lambda.im == 0.0 && n == 4 {
+            return self.matrix_fixed::<4>(lambda.re);
+        }
+        if self.real && lambda.im == 0.0 && n == 6 {
+            return self.matrix_fixed::<6>(lambda.re);
+        }
+        if self.real && lambda.im == 0.0 {
+            let l = lambda.re;
+            let mut m = nalgebra::DMatrix::<f64>::identity(n, n);
+            let mut om = nalgebra::DMatrix::<f64>::zeros(n, n);
+            for s in &self.real_steps {
+                om.copy_from(&s[s.len() - 1]);
+                for c in s.iter().rev().skip(1) {
+                    om *= l;
+                    om += c;
+                }
+                m = expm_real(&om) * m;
+            }
+            return m.map(|v| Complex64::new(v, 0.0));
+        }
         let mut m = CMat::identity(n, n);
         let mut om = CMat::zeros(n, n);
         for s in &self.steps {
             s.eval_into(lambda, &mut om);
             m = expm(&om) * m;
         }
-        if self.real && lambda.im == 0.0 {
-            m.apply(|z| z.im = 0.0);
-        }
         m
+    }
+
+    /// The real monodromy in fixed-size arithmetic (N = 2d = 4 or 6): no heap allocation in
+    /// the loop over steps.
+    fn matrix_fixed<const N: usize>(&self, l: f64) -> CMat {
+        type M<const N: usize> = nalgebra::SMatrix<f64, N, N>;
+        let mut m = M::<N>::identity();
+        let mut om = M::<N>::zeros();
+        for s in &self.real_steps {
+            om.copy_from(&s[s.len() - 1]);
+            for c in s.iter().rev().skip(1) {
+                om *= l;
+                om += c;
+            }
+            m = expm_fixed(&om) * m;
+        }
+        CMat::from_fn(N, N, |i, j| Complex64::new(m[(i, j)], 0.0))
     }
 
     /// Floquet data at a real λ.

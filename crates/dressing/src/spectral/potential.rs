@@ -41,6 +41,49 @@ pub struct PseudoMathieu {
     pub a: f64,
 }
 
+impl PseudoMathieu {
+    /// The monodromy over one period π in closed form (proof of the pseudo-Mathieu
+    /// proposition): with φ = R(x)ψ, R = [[cos x, sin x], [−sin x, cos x]], the equation
+    /// becomes (mat), `φ'' = −2Ωφ' + (AJ − (λ − 1))φ`, with constant coefficients, so
+    /// `Φ = (φ, φ')` is `e^{xK}Φ(0)`; with ψ = Rᵀφ and ψ' = (Rᵀ)'φ + Rᵀφ',
+    /// `M(λ) = G(π) e^{πK} G(0)⁻¹`. An independent check of the numerical monodromy.
+    pub fn monodromy_closed_form(&self, lambda: f64) -> CMat {
+        let c = |v: f64| Complex64::new(v, 0.0);
+        let mut k = CMat::zeros(4, 4);
+        k[(0, 2)] = c(1.0);
+        k[(1, 3)] = c(1.0);
+        // AJ − (λ − 1) with J = diag(1, −1); −2Ω with Ω = [[0, −1], [1, 0]]
+        k[(2, 0)] = c(self.a - (lambda - 1.0));
+        k[(3, 1)] = c(-self.a - (lambda - 1.0));
+        k[(2, 3)] = c(2.0);
+        k[(3, 2)] = c(-2.0);
+        let g = |x: f64| {
+            let (s, co) = x.sin_cos();
+            let rt = [[co, -s], [s, co]];
+            let drt = [[-s, -co], [co, -s]];
+            let mut g = CMat::zeros(4, 4);
+            for i in 0..2 {
+                for j in 0..2 {
+                    g[(i, j)] = c(rt[i][j]);
+                    g[(2 + i, j)] = c(drt[i][j]);
+                    g[(2 + i, 2 + j)] = c(rt[i][j]);
+                }
+            }
+            g
+        };
+        let pi = std::f64::consts::PI;
+        // G(0) = [[I, 0], [D, I]] with D = (Rᵀ)'(0) is unit block triangular: its inverse
+        // is [[I, 0], [−D, I]]
+        let mut g0_inv = g(0.0);
+        for i in 0..2 {
+            for j in 0..2 {
+                g0_inv[(2 + i, j)] = -g0_inv[(2 + i, j)];
+            }
+        }
+        g(pi) * crate::ode::magnus::expm(&(k * c(pi))) * g0_inv
+    }
+}
+
 impl Potential for PseudoMathieu {
     fn dim(&self) -> usize {
         2

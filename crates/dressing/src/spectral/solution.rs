@@ -135,7 +135,10 @@ impl SolutionPotential {
         let sol = dense(&mut t, &y0, period)?;
         let sqrt_j = top.j().iter().map(|v| v.sqrt()).collect();
         let mut pot = SolutionPotential {
-            source: Source::Top { top: Box::new(t), sqrt_j },
+            source: Source::Top {
+                top: Box::new(t),
+                sqrt_j,
+            },
             sol,
             period: Some(period),
             real: true,
