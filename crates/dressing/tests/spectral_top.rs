@@ -2,7 +2,7 @@
 //! the period found by event location, the potential (schbog) symmetrised as in (Utoptil),
 //! and the band edges of the paper's two cases (δ = 1/2, R = 10, h = 10 and h = 100),
 //! against the paper's formulas and the independent reference data in
-//! `shared/reference/top2d-paper-cases.json`.
+//! `tests/data/reference/top2d-paper-cases.json` (a copy of the shared reference data).
 
 use dressing::ode::magnus::MagnusOrder;
 use dressing::spectral::bands::{band_structure, BandOptions, EdgeKind};
