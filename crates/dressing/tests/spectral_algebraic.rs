@@ -1,6 +1,6 @@
 //! The algebraic route of Theorem 3 (`dressing::spectral::algebraic`) against independent
 //! truths: the closed forms of Example 1 ((Spectop), λ0 from ERRATA item 4), the Floquet band
-//! edges of `/work/shared/reference/top2d-paper-cases.json` (embedded below), and the purely
+//! edges of `tests/data/reference/top2d-paper-cases.json` (copy of the shared reference data) (embedded below), and the purely
 //! imaginary eigenvalues μ of the quadratic eigenproblem (spectop) computed by nalgebra's real
 //! Schur form of its 2d×2d linearisation (no code shared with the module).
 
@@ -25,7 +25,7 @@ struct RefSet {
     edges: &'static [(f64, usize, usize, f64)],
 }
 
-/// From `/work/shared/reference/top2d-paper-cases.json` ("L = −D² + Utilde, Utilde exactly
+/// From `tests/data/reference/top2d-paper-cases.json` (copy of the shared reference data) ("L = −D² + Utilde, Utilde exactly
 /// (Utoptil) including −H0 I"; SciPy DOP853 monodromy, cross-checked by Magnus-4).
 const REF: [RefSet; 3] = [
     RefSet {

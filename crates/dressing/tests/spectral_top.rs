@@ -12,12 +12,7 @@ use dressing::spectral::Potential;
 use dressing::top::{RMat, Top, TopState};
 
 fn reference() -> serde_json::Value {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/reference/top2d-paper-cases.json"
-    );
-    let text = std::fs::read_to_string(path).expect("shared reference data");
-    serde_json::from_str(&text).unwrap()
+    serde_json::from_str(include_str!("data/reference/top2d-paper-cases.json")).unwrap()
 }
 
 /// λ0 of case B: the largest root of (δ − δ⁻¹)²λ² + 2h(δ + δ⁻¹)λ + h² + 4R² = 0 (ERRATA 4).
