@@ -377,9 +377,11 @@ fn summary_json(
     })
 }
 
+/// A number for the text summary: 13 significant digits, which the computed invariants carry
+/// (their round-off is ~1e-14 of their scale); the JSON summary has every digit.
 fn fmt_num(v: f64) -> String {
     if v.is_finite() {
-        format!("{v:.15e}")
+        format!("{v:.12e}")
     } else {
         "not finite".into()
     }

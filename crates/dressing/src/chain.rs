@@ -100,7 +100,8 @@ pub fn unpack_matrix(d: usize, y: &[f64]) -> CMat {
     })
 }
 
-fn unpack_into(d: usize, y: &[f64], a: &mut CMat) {
+/// Read a d×d complex matrix packed by [`pack_matrix`] into `a` (no allocation).
+pub fn unpack_into(d: usize, y: &[f64], a: &mut CMat) {
     for i in 0..d {
         for j in 0..d {
             let k = 2 * (i * d + j);
@@ -109,7 +110,8 @@ fn unpack_into(d: usize, y: &[f64], a: &mut CMat) {
     }
 }
 
-fn pack_into(a: &CMat, out: &mut [f64]) {
+/// Write a complex matrix as in [`pack_matrix`] into a slice of length 2d² (no allocation).
+pub fn pack_into(a: &CMat, out: &mut [f64]) {
     let d = a.nrows();
     for i in 0..d {
         for j in 0..d {

@@ -220,6 +220,23 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// An empty trajectory of `sys` starting at (x0, y0), with the initial invariants.
+    fn start<D: Dynamics>(sys: &D, x0: f64, y0: &[f64]) -> Self {
+        let initial = sys.invariants(x0, y0);
+        let n_inv = initial.len();
+        Trajectory {
+            coordinate_names: sys.coordinate_names(),
+            initial,
+            xs: Vec::new(),
+            states: Vec::new(),
+            invariants: Vec::new(),
+            max_drift_each: vec![0.0; n_inv],
+            x_reached: x0,
+            stop: None,
+            stats: RunStats::default(),
+        }
+    }
+
     /// Largest relative change of any invariant over the run (0 if there are none).
     pub fn max_rel_drift(&self) -> f64 {
         self.max_drift_each.iter().cloned().fold(0.0, f64::max)
@@ -261,21 +278,9 @@ impl<D: Dynamics> Recorder<'_, D> {
 /// reported in [`Trajectory::stop`] with everything computed until then.
 pub fn run<D: Dynamics + Clone>(sys: &mut D, y0: &[f64], spec: &RunSpec) -> Trajectory {
     let observer_sys = sys.clone();
-    let initial = observer_sys.invariants(spec.x_start, y0);
-    let n_inv = initial.len();
     let mut rec = Recorder {
         sys: &observer_sys,
-        traj: Trajectory {
-            coordinate_names: observer_sys.coordinate_names(),
-            initial,
-            xs: Vec::new(),
-            states: Vec::new(),
-            invariants: Vec::new(),
-            max_drift_each: vec![0.0; n_inv],
-            x_reached: spec.x_start,
-            stop: None,
-            stats: RunStats::default(),
-        },
+        traj: Trajectory::start(&observer_sys, spec.x_start, y0),
         grid: spec.output_points(),
         next: 1,
     };
@@ -501,21 +506,9 @@ pub fn run_stepper<D: Dynamics + Clone>(
     spec: &RunSpec,
     integrate: &mut Stepper<'_>,
 ) -> Trajectory {
-    let initial = sys.invariants(spec.x_start, y0);
-    let n_inv = initial.len();
     let mut rec = Recorder {
         sys,
-        traj: Trajectory {
-            coordinate_names: sys.coordinate_names(),
-            initial,
-            xs: Vec::new(),
-            states: Vec::new(),
-            invariants: Vec::new(),
-            max_drift_each: vec![0.0; n_inv],
-            x_reached: spec.x_start,
-            stop: None,
-            stats: RunStats::default(),
-        },
+        traj: Trajectory::start(sys, spec.x_start, y0),
         grid: Vec::new(),
         next: 0,
     };

@@ -2,6 +2,7 @@
 //! of [`crate::splitting`].
 
 use super::{check_run, sane, SplittingError};
+use crate::chain::{pack_into, unpack_into};
 use crate::chain::{pack_matrix, unpack_matrix, Chain};
 use crate::linalg::CMat;
 use crate::ode::magnus::expm;
@@ -61,26 +62,6 @@ struct LocalSystem<'a> {
     db: CMat,
     ad: CMat,
     du: CMat,
-}
-
-fn unpack_into(d: usize, y: &[f64], a: &mut CMat) {
-    for i in 0..d {
-        for j in 0..d {
-            let k = 2 * (i * d + j);
-            a[(i, j)] = Complex64::new(y[k], y[k + 1]);
-        }
-    }
-}
-
-fn pack_into(a: &CMat, out: &mut [f64]) {
-    let d = a.nrows();
-    for i in 0..d {
-        for j in 0..d {
-            let k = 2 * (i * d + j);
-            out[k] = a[(i, j)].re;
-            out[k + 1] = a[(i, j)].im;
-        }
-    }
 }
 
 impl OdeSystem for LocalSystem<'_> {
