@@ -74,6 +74,7 @@ pub fn load(path: &Path) -> Result<Problem, UserError> {
         raw.top.is_some(),
         raw.satellite.is_some(),
         raw.potential.is_some(),
+        raw.named.is_some(),
     ]
     .iter()
     .filter(|b| **b)
@@ -83,7 +84,7 @@ pub fn load(path: &Path) -> Result<Problem, UserError> {
             path,
             format!(
                 "a problem file must contain exactly one of the tables [chain], [top], \
-                 [satellite] or [potential]; this one has {n_sys}"
+                 [satellite], [potential] or [named]; this one has {n_sys}"
             ),
         ));
     }
@@ -93,6 +94,8 @@ pub fn load(path: &Path) -> Result<Problem, UserError> {
         load_top(&ctx, t)?
     } else if let Some(p) = &raw.potential {
         System::Potential(crate::potential::load(path, p)?)
+    } else if let Some(t) = &raw.named {
+        load_named(path, t)?
     } else {
         load_satellite(&ctx, raw.satellite.as_ref().expect("counted above"))?
     };
@@ -240,4 +243,74 @@ fn load_satellite(ctx: &Ctx, s: &RawSatellite) -> Result<System, UserError> {
             p,
         },
     ))
+}
+
+/// A `[named]` table: `name` and numeric parameters of a problem of `dressing::exact`.
+fn load_named(path: &Path, t: &toml::Table) -> Result<System, UserError> {
+    let name = t.get("name").and_then(|v| v.as_str()).ok_or_else(|| {
+        UserError::field(
+            path,
+            "named.name",
+            "give the name of a problem, e.g. name = \"top2d\" (`dressing examples` lists them)",
+        )
+    })?;
+    let prob = dressing::exact::find(name).ok_or_else(|| {
+        let names: Vec<&str> = dressing::exact::all().iter().map(|p| p.name).collect();
+        UserError::field(
+            path,
+            "named.name",
+            format!(
+                "there is no named problem \"{name}\"; the named problems are {}",
+                names.join(", ")
+            ),
+        )
+    })?;
+    let mut params = std::collections::BTreeMap::new();
+    for (k, v) in t {
+        if k == "name" {
+            continue;
+        }
+        if !prob.params.iter().any(|p| p.name == k) {
+            let names: Vec<&str> = prob.params.iter().map(|p| p.name).collect();
+            return Err(UserError::field(
+                path,
+                &format!("named.{k}"),
+                format!(
+                    "\"{name}\" has no parameter `{k}`; its parameters are {}",
+                    names.join(", ")
+                ),
+            ));
+        }
+        let x = match v {
+            toml::Value::Integer(i) => *i as f64,
+            toml::Value::Float(f) => *f,
+            _ => {
+                return Err(UserError::field(
+                    path,
+                    &format!("named.{k}"),
+                    "must be a number",
+                ))
+            }
+        };
+        if !x.is_finite() {
+            return Err(UserError::field(
+                path,
+                &format!("named.{k}"),
+                "is not a finite number",
+            ));
+        }
+        params.insert(k.clone(), x);
+    }
+    let sys = (prob.build)(&params).map_err(|e| UserError::field(path, "named", e))?;
+    Ok(match sys {
+        dressing::exact::NamedSystem::Chain(c, s) => System::Chain(c, s),
+        dressing::exact::NamedSystem::Top(t, s) => System::Top(t, s),
+        dressing::exact::NamedSystem::Potential(p) => {
+            System::Potential(crate::potential::PotentialSpec {
+                potential: p,
+                description: format!("{} {}: {}", prob.name, prob.label, prob.summary),
+                oscillator: None,
+            })
+        }
+    })
 }

@@ -36,6 +36,44 @@ enum Command {
     Spectrum(spectrum::SpectrumArgs),
     /// Discrete levels of L = -D² + U(x) for a confining [potential].
     Eigen(spectrum::EigenArgs),
+    /// List the named problems of the paper (for a [named] table), with their parameters and
+    /// the equation each comes from.
+    Examples(ExamplesArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct ExamplesArgs {
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+fn examples(args: &ExamplesArgs) -> Result<String, error::UserError> {
+    let all = dressing::exact::all();
+    if args.json {
+        let v: Vec<serde_json::Value> = all
+            .iter()
+            .map(|p| {
+                serde_json::json!({
+                    "name": p.name, "label": p.label, "summary": p.summary,
+                    "params": p.params.iter().map(|q| serde_json::json!({
+                        "name": q.name, "default": output::json_num(q.default), "doc": q.doc})).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        return Ok(serde_json::to_string(&serde_json::json!({ "problems": v }))
+            .expect("plain JSON")
+            + "\n");
+    }
+    let mut s =
+        String::from("Named problems (use them as  [named]  name = \"...\"  plus parameters):\n");
+    for p in &all {
+        s += &format!("\n{}  {}\n    {}\n", p.name, p.label, p.summary);
+        for q in p.params {
+            s += &format!("    {:<10} = {:<10}  {}\n", q.name, q.default, q.doc);
+        }
+    }
+    Ok(s)
 }
 
 fn main() -> ExitCode {
@@ -51,6 +89,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => simulate::simulate(a),
         Command::Spectrum(a) => spectrum::spectrum(a),
         Command::Eigen(a) => spectrum::eigen(a),
+        Command::Examples(a) => examples(a),
     };
     match result {
         Ok(text) => {

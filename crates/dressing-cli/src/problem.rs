@@ -136,6 +136,8 @@ pub struct RawProblem {
     pub satellite: Option<RawSatellite>,
     /// `[potential]`: a named closed form or expressions (read by `crate::potential`).
     pub potential: Option<toml::Table>,
+    /// `[named]`: a named problem of the paper (`dressing examples` lists them).
+    pub named: Option<toml::Table>,
     /// `[integrate]`.
     #[serde(default)]
     pub integrate: RawIntegrate,

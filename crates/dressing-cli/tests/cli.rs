@@ -690,3 +690,45 @@ fn structure_preserving_methods_on_the_wrong_system() {
     let (st, _, err) = simulate_text(&text, &["--method", "isospectral4"]);
     assert_user_error(st, &err, &["option `--method`", "alpha = 0"]);
 }
+
+// ---- named problems ----
+
+#[test]
+fn every_named_problem_runs_with_its_defaults() {
+    let o = run(&["examples", "--json"]);
+    assert_eq!(o.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let problems = v["problems"].as_array().unwrap();
+    assert!(problems.len() >= 8, "named problems: {}", problems.len());
+    let dir = tempfile::tempdir().unwrap();
+    for p in problems {
+        let name = p["name"].as_str().unwrap();
+        assert!(p["label"].as_str().unwrap().starts_with('('), "{name}: label");
+        let path = write(dir.path(), &format!("{name}.toml"), &format!("[named]\nname = \"{name}\"\n[integrate]\nx_end = 0.5\n"));
+        let path = path.to_str().unwrap();
+        // a named problem is a system (simulate) or an operator (spectrum / eigen)
+        let sim = run(&["simulate", path, "--json"]);
+        let ok_sim = sim.status.code() == Some(0);
+        let spec = run(&["spectrum", path, "--at", "1.0", "--json"]);
+        let eig = run(&["eigen", path, "--count", "2", "--json"]);
+        let ok_op = spec.status.code() == Some(0) || eig.status.code() == Some(0);
+        assert!(ok_sim || ok_op, "{name}: simulate {}, spectrum {}, eigen {}",
+            String::from_utf8_lossy(&sim.stderr), String::from_utf8_lossy(&spec.stderr), String::from_utf8_lossy(&eig.stderr));
+        for o in [&sim, &spec, &eig] {
+            let code = o.status.code().unwrap();
+            assert!(code == 0 || code == 2, "{name}: exit {code}");
+            assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"), "{name}");
+        }
+    }
+}
+
+#[test]
+fn named_problem_errors() {
+    let (st, _, err) = simulate_text("[named]\nname = \"no-such-problem\"\n", &[]);
+    assert_user_error(st, &err, &["`named.name`", "no named problem \"no-such-problem\""]);
+    let o = run(&["examples", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let first = v["problems"][0]["name"].as_str().unwrap().to_string();
+    let (st, _, err) = simulate_text(&format!("[named]\nname = \"{first}\"\nbogus = 1\n"), &[]);
+    assert_user_error(st, &err, &["`named.bogus`", "has no parameter `bogus`"]);
+}

@@ -17,6 +17,7 @@
 //! - [`satellite`]: the 3-D satellite equations (Bel) in vector form.
 //! - [`lax`]: the Lax matrix (lax), the spectral-curve polynomial (specC) and invariants.
 //! - [`trajectory`]: sampled runs of any of the systems with their invariants followed.
+//! - [`exact`]: the paper's explicit solutions and the named problems built from them.
 //! - [`special`]: Jacobi elliptic functions, Weber (parabolic cylinder) and Hermite functions.
 //! - [`spectral`]: spectra of L = −D² + U(x): potentials, Floquet bands, discrete levels.
 //! - [`splitting`]: structure-preserving integrators (Lie–Poisson splitting of the top,
@@ -25,6 +26,7 @@
 #![warn(missing_docs)]
 
 pub mod chain;
+pub mod exact;
 pub mod lax;
 pub mod linalg;
 pub mod ode;
