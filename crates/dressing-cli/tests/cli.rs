@@ -703,8 +703,15 @@ fn every_named_problem_runs_with_its_defaults() {
     let dir = tempfile::tempdir().unwrap();
     for p in problems {
         let name = p["name"].as_str().unwrap();
-        assert!(p["label"].as_str().unwrap().starts_with('('), "{name}: label");
-        let path = write(dir.path(), &format!("{name}.toml"), &format!("[named]\nname = \"{name}\"\n[integrate]\nx_end = 0.5\n"));
+        assert!(
+            p["label"].as_str().unwrap().starts_with('('),
+            "{name}: label"
+        );
+        let path = write(
+            dir.path(),
+            &format!("{name}.toml"),
+            &format!("[named]\nname = \"{name}\"\n[integrate]\nx_end = 0.5\n"),
+        );
         let path = path.to_str().unwrap();
         // a named problem is a system (simulate) or an operator (spectrum / eigen)
         let sim = run(&["simulate", path, "--json"]);
@@ -712,12 +719,24 @@ fn every_named_problem_runs_with_its_defaults() {
         let spec = run(&["spectrum", path, "--at", "1.0", "--json"]);
         let eig = run(&["eigen", path, "--count", "2", "--json"]);
         let ok_op = spec.status.code() == Some(0) || eig.status.code() == Some(0);
-        assert!(ok_sim || ok_op, "{name}: simulate {}, spectrum {}, eigen {}",
-            String::from_utf8_lossy(&sim.stderr), String::from_utf8_lossy(&spec.stderr), String::from_utf8_lossy(&eig.stderr));
+        // a decaying potential (the soliton) is neither periodic nor confining: no command
+        // computes its spectrum yet, and both refuse it with a clear message
+        let refused_as_operator = String::from_utf8_lossy(&spec.stderr).contains("not periodic")
+            && String::from_utf8_lossy(&eig.stderr).contains("not confining");
+        assert!(
+            ok_sim || ok_op || refused_as_operator,
+            "{name}: simulate {}, spectrum {}, eigen {}",
+            String::from_utf8_lossy(&sim.stderr),
+            String::from_utf8_lossy(&spec.stderr),
+            String::from_utf8_lossy(&eig.stderr)
+        );
         for o in [&sim, &spec, &eig] {
             let code = o.status.code().unwrap();
             assert!(code == 0 || code == 2, "{name}: exit {code}");
-            assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"), "{name}");
+            assert!(
+                !String::from_utf8_lossy(&o.stderr).contains("panicked"),
+                "{name}"
+            );
         }
     }
 }
@@ -725,7 +744,11 @@ fn every_named_problem_runs_with_its_defaults() {
 #[test]
 fn named_problem_errors() {
     let (st, _, err) = simulate_text("[named]\nname = \"no-such-problem\"\n", &[]);
-    assert_user_error(st, &err, &["`named.name`", "no named problem \"no-such-problem\""]);
+    assert_user_error(
+        st,
+        &err,
+        &["`named.name`", "no named problem \"no-such-problem\""],
+    );
     let o = run(&["examples", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let first = v["problems"][0]["name"].as_str().unwrap().to_string();

@@ -172,7 +172,7 @@ enum Kind {
     Reciprocal {
         core: Core,
         k: Dd,
-        inv_k: f64,
+        inv_k: Dd,
     },
     /// `m < 0`: `v = s u`, `s = √(1 − m)`; `core` is for `μ = −m/(1 − m)`.
     Imaginary {
@@ -184,9 +184,8 @@ enum Kind {
 /// The data of a parameter `0 < m < 1`, given as double-doubles `m` and `m₁ = 1 − m`.
 #[derive(Clone, Debug)]
 struct Core {
-    m: f64,
     /// `k' = √(1 − m)`.
-    kp: f64,
+    kp: Dd,
     /// `K(m)`.
     kk: Dd,
     /// `K'(m) = K(1 − m)`.
@@ -194,13 +193,13 @@ struct Core {
     /// `m > 1/2`: use the hyperbolic (complementary-nome) series.
     hyperbolic: bool,
     /// `q^{n²}`, `n = 1..=4`.
-    qe: [f64; 4],
+    qe: [Dd; 4],
     /// `q^{n(n+1)}`, `n = 1..=4`.
-    qo: [f64; 4],
+    qo: [Dd; 4],
     /// Prefactors of the sn, cn, dn quotients.
-    c_sn: f64,
-    c_cn: f64,
-    c_dn: f64,
+    c_sn: Dd,
+    c_cn: Dd,
+    c_dn: Dd,
 }
 
 /// `π / (2 AGM(1, b))` in double-double (DLMF 19.8.5), `0 < b ≤ 1`.
@@ -221,7 +220,8 @@ fn agm_quarter_period(b0: Dd) -> Dd {
 /// The nome `q(p) = e^{−πK(1−p)/K(p)}` for `0 ≤ p ≤ 1/2` from `p` and `pc = 1 − p`, by
 /// A&S 17.3.21: `q = ε + 2ε⁵ + 15ε⁹ + 150ε¹³ + 1707ε¹⁷ + …`, `ε = (1 − √k')/(2(1 + √k'))`,
 /// written as `ε = p / (2(1 + k')(1 + √k')²)` to avoid cancellation; relative truncation
-/// error < 1e-22 at `p = 1/2`, where `q = 0.0432`.
+/// error < 1e-22 at `p = 1/2`, where `q = 0.0432`. In double precision: only used as the
+/// fallback for nomes too small for `Dd::exp` (where `q` is negligible next to 1).
 fn nome(p: f64, pc: f64) -> f64 {
     let kp = pc.sqrt();
     let skp = kp.sqrt();
@@ -230,34 +230,74 @@ fn nome(p: f64, pc: f64) -> f64 {
     e * (1.0 + e4 * (2.0 + e4 * (15.0 + e4 * (150.0 + e4 * 1707.0))))
 }
 
+/// `(sinh y, cosh y)` in double-double, relative accuracy ~1e-31 for `|y| ≲ 700`: Taylor
+/// series for `|y| < 1` (no cancellation), `(e^y ∓ e^{−y})/2` otherwise.
+fn sinh_cosh(y: Dd) -> (Dd, Dd) {
+    let one = Dd::from_f64(1.0);
+    if y.hi.abs() < 1.0 {
+        // sinh y = y Σ y^{2j}/(2j+1)!; 1/31! < 1e-33.
+        let y2 = y * y;
+        let mut term = y;
+        let mut sh = y;
+        for j in 1..=15 {
+            let jf = j as f64;
+            term = (term * y2).div_f64((2.0 * jf) * (2.0 * jf + 1.0));
+            sh = sh + term;
+        }
+        (sh, (one + sh * sh).sqrt())
+    } else {
+        let e = y.abs().exp();
+        let ei = one / e;
+        let sh = (e - ei).scale(0.5);
+        let ch = (e + ei).scale(0.5);
+        (if y.hi < 0.0 { -sh } else { sh }, ch)
+    }
+}
+
 impl Core {
     fn new(m: Dd, m1: Dd) -> Core {
-        let kk = agm_quarter_period(m1.sqrt());
+        let kp = m1.sqrt();
+        let kk = agm_quarter_period(kp);
         let kkp = agm_quarter_period(m.sqrt());
         let hyperbolic = m.hi > 0.5;
-        let q = if hyperbolic {
-            nome(m1.to_f64(), m.to_f64())
+        // The nome from the double-double K, K' (q = e^{−πK'/K}, or q₁ = e^{−πK/K'}).
+        let (q0, ratio) = if hyperbolic {
+            (nome(m1.to_f64(), m.to_f64()), kk / kkp)
         } else {
-            nome(m.to_f64(), m1.to_f64())
+            (nome(m.to_f64(), m1.to_f64()), kkp / kk)
         };
-        let mut qe = [0.0; 4];
-        let mut qo = [0.0; 4];
-        for n in 1..=4 {
-            qe[n - 1] = q.powi((n * n) as i32);
-            qo[n - 1] = q.powi((n * (n + 1)) as i32);
+        let q = if q0 > 1e-250 {
+            (-(ratio * HALF_PI.scale(2.0))).exp()
+        } else {
+            Dd::from_f64(q0)
+        };
+        let mut qe = [Dd::default(); 4];
+        let mut qo = [Dd::default(); 4];
+        let q2 = q * q;
+        let (mut pe, mut po) = (q, q2);
+        // q^{(n+1)²} = q^{n²}·q^{2n+1}, q^{(n+1)(n+2)} = q^{n(n+1)}·q^{2n+2}.
+        let mut step_e = q * q2;
+        let mut step_o = q2 * q2;
+        for n in 0..4 {
+            qe[n] = pe;
+            qo[n] = po;
+            pe = pe * step_e;
+            po = po * step_o;
+            step_e = step_e * q2;
+            step_o = step_o * q2;
         }
         // θ₃(0), θ₄(0) and θ₂(0)/(2q^{1/4}) (DLMF 20.2.2–4 at z = 0).
-        let t3 = 1.0 + 2.0 * (qe[0] + qe[1] + qe[2] + qe[3]);
-        let t4 = 1.0 + 2.0 * (-qe[0] + qe[1] - qe[2] + qe[3]);
-        let a2 = 1.0 + qo[0] + qo[1] + qo[2] + qo[3];
+        let one = Dd::from_f64(1.0);
+        let t3 = one + (qe[0] + qe[1] + qe[2] + qe[3]).scale(2.0);
+        let t4 = one + (qe[1] + qe[3] - qe[0] - qe[2]).scale(2.0);
+        let a2 = one + qo[0] + qo[1] + qo[2] + qo[3];
         let (c_sn, c_cn, c_dn) = if hyperbolic {
             (t3 / t4, a2 / t4, a2 / t3)
         } else {
             (t3 / a2, t4 / a2, t4 / t3)
         };
         Core {
-            m: m.to_f64(),
-            kp: m1.sqrt().to_f64(),
+            kp,
             kk,
             kkp,
             hyperbolic,
@@ -270,7 +310,7 @@ impl Core {
     }
 
     /// Reduce `w = jK + t` and return `(sn t, cn t, dn t, j, j mod 4)`.
-    fn reduced(&self, w: Dd) -> (f64, f64, f64, f64, i64) {
+    fn reduced(&self, w: Dd) -> (Dd, Dd, Dd, f64, i64) {
         let mut t = w;
         let mut jtot = 0.0;
         let mut r = 0i64;
@@ -288,102 +328,89 @@ impl Core {
         (s, c, d, jtot, r)
     }
 
-    /// sn, cn, dn at a reduced argument `|t| ≲ K/2` by the theta quotients.
-    fn theta(&self, t: Dd) -> (f64, f64, f64) {
-        let (s0, c0, d0, dt);
-        if !self.hyperbolic {
-            // ζ = πt/(2K), DLMF 22.2.4.
-            let z = (t * HALF_PI) / self.kk;
-            dt = z.lo * (self.kk.hi / HALF_PI.hi);
-            let zh = z.hi;
-            let (s, c) = zh.sin_cos();
-            let c2 = 1.0 - 2.0 * s * s; // cos 2ζ
-            let tc2 = 2.0 * c2;
-            // sin((2n+1)ζ), cos((2n+1)ζ), cos(2nζ) by the Chebyshev recurrence in 2cos 2ζ.
-            let (mut sp, mut sc) = (s, s * (tc2 + 1.0));
-            let (mut cp, mut cc) = (c, c * (tc2 - 1.0));
-            let (mut dp, mut dc) = (1.0, c2);
-            let (mut snum, mut cnum, mut d4, mut d3) = (s, c, 0.0, 0.0);
-            let mut sign = -1.0;
-            for n in 0..4 {
-                if self.qe[n] < 1e-40 {
-                    break;
-                }
-                snum += sign * self.qo[n] * sc;
-                cnum += self.qo[n] * cc;
-                d4 += sign * self.qe[n] * dc;
-                d3 += self.qe[n] * dc;
-                sign = -sign;
-                (sp, sc) = (sc, tc2 * sc - sp);
-                (cp, cc) = (cc, tc2 * cc - cp);
-                (dp, dc) = (dc, tc2 * dc - dp);
-            }
-            let _ = (sp, cp, dp);
-            let d4 = 1.0 + 2.0 * d4;
-            let d3 = 1.0 + 2.0 * d3;
-            s0 = self.c_sn * snum / d4;
-            c0 = self.c_cn * cnum / d4;
-            d0 = self.c_dn * d3 / d4;
+    /// sn, cn, dn at a reduced argument `|t| ≲ K/2` by the theta quotients, all in
+    /// double-double (the reduced variable `ζ` or `y` is not rounded to a double).
+    fn theta(&self, t: Dd) -> (Dd, Dd, Dd) {
+        let one = Dd::from_f64(1.0);
+        // Non-hyperbolic: ζ = πt/(2K) (DLMF 22.2.4) with (s, c) = (sin ζ, cos ζ);
+        // hyperbolic: y = πt/(2K'), the theta functions of nome q₁ at imaginary argument iy,
+        // with (s, c) = (sinh y, cosh y).
+        let (s, c, c2) = if !self.hyperbolic {
+            let (s, c) = ((t * HALF_PI) / self.kk).sin_cos();
+            (s, c, one - (s * s).scale(2.0)) // cos 2ζ
         } else {
-            // y = πt/(2K'): the theta functions of nome q₁ at imaginary argument iy.
-            let y = (t * HALF_PI) / self.kkp;
-            dt = y.lo * (self.kkp.hi / HALF_PI.hi);
-            let yh = y.hi;
-            let sh = yh.sinh();
-            let ch = yh.cosh();
-            let c2 = 1.0 + 2.0 * sh * sh; // cosh 2y
-            let tc2 = 2.0 * c2;
-            let (mut sp, mut sc) = (sh, sh * (tc2 + 1.0));
-            let (mut cp, mut cc) = (ch, ch * (tc2 - 1.0));
-            let (mut dp, mut dc) = (1.0, c2);
-            let (mut snum, mut cden, mut d4, mut d3) = (sh, ch, 0.0, 0.0);
-            let mut sign = -1.0;
-            for n in 0..4 {
-                if self.qe[n] < 1e-40 {
-                    break;
-                }
-                snum += sign * self.qo[n] * sc;
-                cden += self.qo[n] * cc;
-                d4 += sign * self.qe[n] * dc;
-                d3 += self.qe[n] * dc;
-                sign = -sign;
-                (sp, sc) = (sc, tc2 * sc - sp);
-                (cp, cc) = (cc, tc2 * cc - cp);
-                (dp, dc) = (dc, tc2 * dc - dp);
+            let (s, c) = sinh_cosh((t * HALF_PI) / self.kkp);
+            (s, c, one + (s * s).scale(2.0)) // cosh 2y
+        };
+        let tc2 = c2.scale(2.0);
+        // sin((2n+1)ζ), cos((2n+1)ζ), cos(2nζ) (or the hyperbolic ones) by the Chebyshev
+        // recurrence in 2cos 2ζ.
+        let (mut sp, mut sc) = (s, s * (tc2 + one));
+        let (mut cp, mut cc) = (c, c * (tc2 - one));
+        let (mut dp, mut dc) = (one, c2);
+        let (mut snum, mut cnum, mut d4, mut d3) = (s, c, Dd::default(), Dd::default());
+        let mut sign = -1.0;
+        for n in 0..4 {
+            if self.qe[n].hi < 1e-40 {
+                break;
             }
-            let _ = (sp, cp, dp);
-            let d4 = 1.0 + 2.0 * d4;
-            let d3 = 1.0 + 2.0 * d3;
-            s0 = self.c_sn * snum / cden;
-            c0 = self.c_cn * d4 / cden;
-            d0 = self.c_dn * d3 / cden;
+            snum = snum + (self.qo[n] * sc).scale(sign);
+            cnum = cnum + self.qo[n] * cc;
+            d4 = d4 + (self.qe[n] * dc).scale(sign);
+            d3 = d3 + self.qe[n] * dc;
+            sign = -sign;
+            (sp, sc) = (sc, tc2 * sc - sp);
+            (cp, cc) = (cc, tc2 * cc - cp);
+            (dp, dc) = (dc, tc2 * dc - dp);
         }
-        // Undo the rounding of ζ (or y) to first order (DLMF 22.13.1–3).
-        (
-            s0 + c0 * d0 * dt,
-            c0 - s0 * d0 * dt,
-            d0 - self.m * s0 * c0 * dt,
-        )
+        let _ = (sp, cp, dp);
+        let d4 = one + d4.scale(2.0);
+        let d3 = one + d3.scale(2.0);
+        if !self.hyperbolic {
+            (
+                self.c_sn * snum / d4,
+                self.c_cn * cnum / d4,
+                self.c_dn * d3 / d4,
+            )
+        } else {
+            // Here cnum = Σ q₁^{n(n+1)} cosh((2n+1)y) is the common denominator.
+            (
+                self.c_sn * snum / cnum,
+                self.c_cn * d4 / cnum,
+                self.c_dn * d3 / cnum,
+            )
+        }
     }
 
-    /// sn, cn, dn at `w = jK + t` (quarter-period shift) and the amplitude.
-    fn eval(&self, w: Dd) -> Jacobi {
+    /// sn, cn, dn (double-double) at `w = jK + t` (quarter-period shift) and the amplitude.
+    fn eval_dd(&self, w: Dd) -> (Dd, Dd, Dd, f64) {
         let (s, c, d, j, r) = self.reduced(w);
         let kp = self.kp;
         let (sn, cn, dn) = match r {
             0 => (s, c, d),
-            1 => (c / d, -kp * s / d, kp / d),
+            1 => (c / d, -(kp * s) / d, kp / d),
             2 => (-s, -c, d),
-            _ => (-c / d, kp * s / d, kp / d),
+            _ => (-c / d, (kp * s) / d, kp / d),
         };
         // am(jK + t) = jπ/2 + δ, δ = am(t) for even j, atan(k' sc t) for odd j.
+        let (sf, cf) = (s.to_f64(), c.to_f64());
         let delta = if r % 2 == 0 {
-            s.atan2(c)
+            sf.atan2(cf)
         } else {
-            (kp * s).atan2(c)
+            (kp * s).to_f64().atan2(cf)
         };
         let am = (HALF_PI.mul_f64(j) + Dd::from_f64(delta)).to_f64();
-        Jacobi { sn, cn, dn, am }
+        (sn, cn, dn, am)
+    }
+
+    fn eval(&self, w: Dd) -> Jacobi {
+        let (sn, cn, dn, am) = self.eval_dd(w);
+        Jacobi {
+            sn: sn.to_f64(),
+            cn: cn.to_f64(),
+            dn: dn.to_f64(),
+            am,
+        }
     }
 }
 
@@ -405,7 +432,7 @@ impl JacobiParam {
             Kind::Reciprocal {
                 core: Core::new(mu, m1),
                 k,
-                inv_k: mu.sqrt().to_f64(),
+                inv_k: mu.sqrt(),
             }
         } else {
             // m < 0: μ = −m/(1 − m), 1 − μ = 1/(1 − m).

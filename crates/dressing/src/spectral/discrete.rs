@@ -87,8 +87,8 @@ pub enum DiscreteError {
     /// The potential is not confining: the smallest eigenvalue of `U(x)` does not grow
     /// to +∞ as |x| → ∞ (it was sampled at |x − center| = 2⁷ … 2¹⁰).
     #[error(
-        "the potential is not confining: min eigenvalue of U is {lambda_min} at x = {x}, \
-         which is not above its value {previous} at half the distance (or is not positive); \
+        "the potential is not confining: min eigenvalue of U is {lambda_min:.6e} at x = {x}, \
+         which is not above its value {previous:.6e} at half the distance (or is not positive); \
          the discrete-spectrum method needs λ_min(U(x)) → +∞ as |x| → ∞"
     )]
     NotConfining {
