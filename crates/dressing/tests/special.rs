@@ -46,12 +46,14 @@ fn ulps(c: f64, r: f64) -> f64 {
 // ---------------------------------------------------------------------------------------------
 
 /// Tolerance in ulp for sn, cn, dn, am away from their zeros. Justification: after the
-/// double-double reduction (error ≈ |u|·1e-32) the value is a quotient of theta series with
-/// nome ≤ 0.0432 (each sum 1–2 roundings of ε/2 plus libm's ≤ 1 ulp sin/cos/sinh/cosh), a
-/// prefactor (1 rounding), the quarter-period shift (≤ 2 roundings) and the first-order
-/// correction of the rounded reduced argument: about ten roundings in all, partly
-/// cancelling. The brief asks for 4; we measured ≤ 5 (printed by the tests) and allow 8.
-const JACOBI_ULP: f64 = 8.0;
+/// double-double reduction (error ≈ |u|·1e-32) the theta series (nome ≤ 0.0432), the
+/// prefactors, the quotients, the quarter-period shift and the reciprocal/imaginary-modulus
+/// transformations are all evaluated in double-double (≈ 1e-30 relative), so sn, cn, dn
+/// carry one final rounding (≤ 0.5 ulp, plus ≤ 1 ulp of libm's tanh/cosh at m = 1); am adds
+/// a libm atan2 and the rounding of jπ/2 + δ. Measured (printed by the tests): 0 ulp for
+/// sn, cn, dn against the rounded reference, ≤ 1 ulp for am and at m = 1. The project's
+/// goal is 4 ulp, and that is what we require.
+const JACOBI_ULP: f64 = 4.0;
 
 /// Near a zero of sn or cn (a double u next to jK) the value is |u − jK| times a derivative;
 /// the relative error there is (error of jK)/|u − jK| with the double-double K good to ~1e-32,

@@ -23,13 +23,16 @@
 //!    imaginary transformation (DLMF §22.6(iv), §20.7(viii)), which turns them into
 //!    *hyperbolic* series with the complementary nome `q₁ = e^{−πK/K'}`:
 //!    `sn = (θ₃/θ₄)·Σ(−1)ⁿq₁^{n(n+1)} sinh((2n+1)y) / Σ q₁^{n(n+1)} cosh((2n+1)y)`, etc.,
-//!    `y = πt/(2K')`. Either way the nome is at most `e^{−π} ≈ 0.0432` (A&S 17.3.21 series
-//!    for `q` in terms of `ε = (1 − √k')/(2(1 + √k'))`), five terms give full precision,
+//!    `y = πt/(2K')`. Either way the nome is at most `e^{−π} ≈ 0.0432` (computed as
+//!    `e^{−πK'/K}` from the double-double `K`, `K'`), five terms give full precision,
 //!    and there is no cancellation because `|t| ≤ K/2`. This is what makes the code robust
 //!    as `m → 1` at large `|u|` (m = 1 − 1e-12, u = 60), where the descending-Landen /
 //!    AGM recursion of A&S 16.4 (Cephes `ellpj`) loses most digits of `cn` and `dn`.
-//! 4. The rounding of the reduced variable `ζ` (or `y`) to a double is undone to first order
-//!    with the derivatives `sn' = cn dn`, `cn' = −sn dn`, `dn' = −m sn cn` (DLMF 22.13.1–3).
+//! 4. Everything from the reduced argument on — `ζ` (or `y`), its sine and cosine (or
+//!    `sinh`, `cosh`), the series, the prefactors, the quotients, the quarter-period shift and
+//!    the reciprocal/imaginary-modulus transformations below — is done in double-double, so
+//!    `sn`, `cn`, `dn` see a single final rounding to a double (about 5× the cost of the
+//!    same evaluation in doubles, ~0.65 µs a point).
 //!
 //! Other parameters are mapped into `(0, 1)`, with the transformed argument and parameter
 //! carried in double-double:
@@ -50,12 +53,14 @@
 //! Measured against mpmath at 40 and 60 digits (tests/data/special: the grid of
 //! m ∈ {0, 1e-10, 0.1, 0.5, 0.9, 0.99, 1−1e-6, 1−1e-12, 1, 1.5, 4, −0.5, −3} × |u| ≤ 100 and
 //! 400 random pairs; the test `jacobi_grid_against_mpmath` prints the table by region):
-//! at most 5 ulp for `sn`, `cn`, `dn`, `am` in every region of `m` and for `|u| ≤ 100`
-//! (`cn`/`dn` reach 4–5 ulp for `m` in (0.5, 1) and `m < 0`; `m = 0, 1` are ≤ 1 ulp), so the
-//! absolute error of `sn`, `cn`, `dn` is below 9e-16 (`am` grows with `u`; its error is ≤ 3
-//! ulp relative). Next to a zero of `sn` or `cn` (`u` the double nearest `jK`) the value is
-//! `(u − jK)·(derivative)` and its error is absolute, about `|u|·1e-32` (the precision of the
-//! double-double `K`): measured ≤ 6e-37 there, which is up to 24 ulp of values ~1e-22. The
+//! `sn`, `cn`, `dn` equal the correctly rounded reference (0 ulp) at every point away from
+//! their zeros, in every region of `m` and for `|u| ≤ 100` (`m = 1` uses libm's `tanh`,
+//! `1/cosh`: ≤ 1 ulp), so their absolute error is ≤ 1.1e-16; `am` is ≤ 1 ulp (it grows
+//! with `u`). Next to a zero of `sn` or `cn` (`u` the double nearest `jK`) the value is
+//! `(u − jK)·(derivative)` and its error is absolute, about `|u|·1e-32` times the derivative
+//! (the precision of the double-double `K`): measured ≤ 8e-31 at the grid's zeros
+//! (`|u| ≤ 100`), which is up to 24 ulp of the smallest values (6e-37 on 1.3e-22 for
+//! `cn` at m = 1 − 1e-12, u ≈ 45.6, where `cn' = −sn dn ≈ −k' = −1e-6`). The
 //! reduction error grows like `|u|·√max(1, |m|)·1e-32` (sn is intrinsically that sensitive
 //! to its argument), so digits are lost only beyond `|u| ≈ 1e16`. NaN or infinite `u` or `m`
 //! gives NaN in every field (no panic).
@@ -494,29 +499,33 @@ impl JacobiParam {
             Kind::Core(c) => c.eval(Dd::from_f64(u)),
             Kind::Reciprocal { core, k, inv_k } => {
                 let v = k.mul_f64(u);
-                let j = core.eval(v);
-                let sn = inv_k * j.sn;
+                let (s, c, d, _) = core.eval_dd(v);
+                let sn = (*inv_k * s).to_f64();
+                let dn_mu = d.to_f64();
                 Jacobi {
                     sn,
-                    cn: j.dn,
-                    dn: j.cn,
-                    am: sn.atan2(j.dn),
+                    cn: dn_mu,
+                    dn: c.to_f64(),
+                    am: sn.atan2(dn_mu),
                 }
             }
             Kind::Imaginary { core, s } => {
                 let v = s.mul_f64(u);
                 let (sr, cr, dr, jq, r) = core.reduced(v);
                 let kp = core.kp; // = 1/√(1 − m)
+                let one = Dd::from_f64(1.0);
                 let (sn, cn, dn) = match r {
-                    0 => (kp * sr / dr, cr / dr, 1.0 / dr),
+                    0 => ((kp * sr) / dr, cr / dr, one / dr),
                     1 => (cr, -sr, dr / kp),
-                    2 => (-kp * sr / dr, -cr / dr, 1.0 / dr),
+                    2 => (-(kp * sr) / dr, -cr / dr, one / dr),
                     _ => (-cr, sr, dr / kp),
                 };
+                let (sn, cn, dn) = (sn.to_f64(), cn.to_f64(), dn.to_f64());
+                let (sf, cf) = (sr.to_f64(), cr.to_f64());
                 let delta = if r % 2 == 0 {
-                    (kp * sr).atan2(cr)
+                    (kp * sr).to_f64().atan2(cf)
                 } else {
-                    sr.atan2(cr)
+                    sf.atan2(cf)
                 };
                 let am = (HALF_PI.mul_f64(jq) + Dd::from_f64(delta)).to_f64();
                 Jacobi { sn, cn, dn, am }
