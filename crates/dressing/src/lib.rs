@@ -26,10 +26,12 @@
 #![warn(missing_docs)]
 
 pub mod chain;
+pub mod darboux;
 pub mod exact;
 pub mod lax;
 pub mod linalg;
 pub mod ode;
+pub mod painleve;
 pub mod satellite;
 pub mod special;
 pub mod spectral;

@@ -359,20 +359,33 @@ pub fn band_structure_with_progress(
         k += 1;
     }
     // two functions crossing at the same λ (e.g. A = 2 of (A), where the resonance and the
-    // antiperiodic edge coincide at λ = −1) give one edge, reported once
+    // antiperiodic edge coincide at λ = −1) give one edge, reported once; and just past a
+    // resonance the two Lyapunov values entering [−1, 1] together are nearly equal, so a
+    // sample there may count them as one: the resulting unclassified step next to a
+    // classified edge is part of that edge
     let mut edges: Vec<Edge> = Vec::new();
     for e in merged {
-        if let Some(last) = edges.last() {
+        if let Some(last) = edges.last_mut() {
             let res = opts.closed_gap_width * e.lambda.abs().max(1.0);
-            if (e.lambda - last.lambda).abs() < res
-                && e.mult_below == last.mult_below
-                && e.mult_above == last.mult_above
-            {
+            let close = (e.lambda - last.lambda).abs() < res;
+            if close && e.mult_below == last.mult_below && e.mult_above == last.mult_above {
+                continue;
+            }
+            let one_unclassified =
+                (e.kind == EdgeKind::Unclassified) != (last.kind == EdgeKind::Unclassified);
+            if close && one_unclassified && last.mult_above == e.mult_below {
+                if last.kind == EdgeKind::Unclassified {
+                    last.lambda = e.lambda;
+                    last.kind = e.kind;
+                    last.error = e.error.max(last.error);
+                }
+                last.mult_above = e.mult_above;
                 continue;
             }
         }
         edges.push(e);
     }
+    edges.retain(|e| e.mult_below != e.mult_above);
     // closed gaps from Hill's method: a periodic or antiperiodic eigenvalue of multiplicity
     // two inside a band (the multiplicity of the spectrum is the same on both sides)
     if let Some(u) = potential {
