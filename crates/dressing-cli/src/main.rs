@@ -3,6 +3,7 @@
 //! Every user mistake ends with one paragraph on stderr naming the file, the field and the
 //! problem, and exit status 2.
 
+mod darboux;
 mod error;
 mod expr;
 mod load;
@@ -36,6 +37,9 @@ enum Command {
     Spectrum(spectrum::SpectrumArgs),
     /// Discrete levels of L = -D² + U(x) for a confining [potential].
     Eigen(spectrum::EigenArgs),
+    /// The matrix Darboux transformation (u1) of a periodic [potential] at β below its
+    /// spectrum, written as a new problem file.
+    Darboux(darboux::DarbouxArgs),
     /// List the named problems of the paper (for a [named] table), with their parameters and
     /// the equation each comes from.
     Examples(ExamplesArgs),
@@ -90,6 +94,7 @@ fn main() -> ExitCode {
         Command::Spectrum(a) => spectrum::spectrum(a),
         Command::Eigen(a) => spectrum::eigen(a),
         Command::Examples(a) => examples(a),
+        Command::Darboux(a) => darboux::darboux(a),
     };
     match result {
         Ok(text) => {

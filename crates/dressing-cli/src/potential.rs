@@ -108,8 +108,91 @@ fn named_params(
     Ok(out)
 }
 
+/// Read `[potential.table]`: `x_start`, `step`, optional `periodic = true`, and `U` as a list of
+/// matrices (rows of numbers or complex strings), the samples at `x_start + k·step`.
+fn load_table(file: &Path, t: &toml::Table) -> Result<PotentialSpec, UserError> {
+    let ctx = crate::problem::Ctx { file };
+    for k in t.keys() {
+        if !["x_start", "step", "periodic", "U"].contains(&k.as_str()) {
+            return Err(UserError::field(
+                file,
+                &format!("potential.table.{k}"),
+                "unknown key; a table has x_start, step, periodic and U",
+            ));
+        }
+    }
+    let x_start = match t.get("x_start") {
+        Some(v) => number(file, "table.x_start", v)?,
+        None => 0.0,
+    };
+    let step = number(
+        file,
+        "table.step",
+        t.get("step")
+            .ok_or_else(|| UserError::field(file, "potential.table.step", "is required"))?,
+    )?;
+    let periodic = match t.get("periodic") {
+        Some(toml::Value::Boolean(b)) => *b,
+        None => false,
+        Some(_) => {
+            return Err(UserError::field(
+                file,
+                "potential.table.periodic",
+                "must be true or false",
+            ))
+        }
+    };
+    let raw: Vec<crate::problem::RawMatrix> = t
+        .get("U")
+        .cloned()
+        .ok_or_else(|| UserError::field(file, "potential.table.U", "is required"))?
+        .try_into()
+        .map_err(|e| {
+            UserError::field(
+                file,
+                "potential.table.U",
+                format!("must be a list of matrices: {e}"),
+            )
+        })?;
+    let mut samples = Vec::with_capacity(raw.len());
+    let mut d = None;
+    for (k, m) in raw.iter().enumerate() {
+        let mm = ctx.cmatrix(&format!("potential.table.U[{}]", k + 1), m, d)?;
+        d = Some(mm.nrows());
+        samples.push(mm);
+    }
+    let n = samples.len();
+    let tab = dressing::spectral::potential::Tabulated::new(x_start, step, periodic, samples)
+        .map_err(|e| UserError::field(file, "potential.table", e))?;
+    Ok(PotentialSpec {
+        description: format!(
+            "tabulated potential, {n} samples, step {step}{}",
+            if periodic {
+                format!(", period {}", step * n as f64)
+            } else {
+                String::new()
+            }
+        ),
+        potential: Arc::new(tab),
+        oscillator: None,
+    })
+}
+
 /// Read a `[potential]` table.
 pub fn load(file: &Path, t: &toml::Table) -> Result<PotentialSpec, UserError> {
+    if let Some(tab) = t.get("table") {
+        let tab = tab
+            .as_table()
+            .ok_or_else(|| UserError::field(file, "potential.table", "must be a table"))?;
+        if t.len() > 1 {
+            return Err(UserError::field(
+                file,
+                "potential",
+                "a [potential] with a table has no other keys",
+            ));
+        }
+        return load_table(file, tab);
+    }
     if let Some(name) = t.get("name") {
         let name = name
             .as_str()

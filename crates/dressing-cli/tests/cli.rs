@@ -755,3 +755,67 @@ fn named_problem_errors() {
     let (st, _, err) = simulate_text(&format!("[named]\nname = \"{first}\"\nbogus = 1\n"), &[]);
     assert_user_error(st, &err, &["`named.bogus`", "has no parameter `bogus`"]);
 }
+
+// ---- darboux ----
+
+#[test]
+fn darboux_writes_an_isospectral_problem_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = write(
+        dir.path(),
+        "pm.toml",
+        "[potential]\nname = \"pseudo-mathieu\"\nA = 1\n",
+    );
+    let out = dir.path().join("dt.toml");
+    let o = run(&[
+        "darboux",
+        src.to_str().unwrap(),
+        "--beta",
+        "-1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let a = spectrum_json(&src, &["--lambda", "-1:5"]);
+    let b = spectrum_json(&out, &["--lambda", "-1:5"]);
+    let (ea, eb) = (
+        a["edges"].as_array().unwrap(),
+        b["edges"].as_array().unwrap(),
+    );
+    assert_eq!(ea.len(), eb.len(), "{ea:?} vs {eb:?}");
+    for (x, y) in ea.iter().zip(eb) {
+        assert_eq!(x["kind"], y["kind"]);
+        assert_eq!(x["mult_above"], y["mult_above"]);
+        // the transform is iso-spectral; the table (1024 samples, 8-point Lagrange) and the
+        // two monodromies are good to ~1e-12, the edges to ~1e-10
+        let (lx, ly) = (x["lambda"].as_f64().unwrap(), y["lambda"].as_f64().unwrap());
+        assert!((lx - ly).abs() < 1e-8, "{lx} vs {ly}");
+    }
+}
+
+#[test]
+fn darboux_refuses_a_beta_inside_the_spectrum() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = write(
+        dir.path(),
+        "pm.toml",
+        "[potential]\nname = \"pseudo-mathieu\"\nA = 1\n",
+    );
+    let out = dir.path().join("dt.toml");
+    let o = run(&[
+        "darboux",
+        src.to_str().unwrap(),
+        "--beta",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_user_error(o.status.code().unwrap(), &err, &["pm.toml", "β = 1"]);
+    assert!(!out.exists());
+}

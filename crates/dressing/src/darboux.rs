@@ -931,3 +931,39 @@ impl DarbouxSequence {
         Ok(r.norm() / (uh1.norm() * fh.norm()).max(1.0))
     }
 }
+
+/// Initial data (φ(x0), φ'(x0)) for a Darboux transformation (phiB) of a T-periodic potential
+/// that keeps the new potential T-periodic: at a β below the spectrum the monodromy M(β) has d
+/// multipliers outside the unit circle; their invariant subspace (found by subspace iteration
+/// with Gram–Schmidt on M) gives solutions with φ(x0 + T) = φ(x0)K, and with Λ = βI (which
+/// commutes with every K) F, B and Ũ = U + 2F' (u1) are T-periodic (and iso-spectral to U).
+pub fn floquet_frame(
+    mono: &crate::spectral::floquet::Monodromy,
+    beta: f64,
+) -> Result<(CMat, CMat), DarbouxError> {
+    let d = mono.dim();
+    let m = mono.matrix(Complex64::new(beta, 0.0));
+    let mut q = CMat::from_fn(2 * d, d, |i, j| {
+        Complex64::new(1.0 + ((i * 3 + j * 5) % 7) as f64, 0.0)
+    });
+    for _ in 0..200 {
+        q = &m * q;
+        for j in 0..d {
+            let mut cj = q.column(j).into_owned();
+            for k in 0..j {
+                let ck = q.column(k).into_owned();
+                let p = ck.dotc(&cj);
+                cj -= ck * p;
+            }
+            let nrm = cj.norm();
+            if !(nrm.is_finite() && nrm > 0.0) {
+                return Err(DarbouxError::Invalid(format!(
+                    "no Floquet frame at β = {beta}: the monodromy has no {d}-dimensional growing subspace there (β must lie below the spectrum)"
+                )));
+            }
+            cj /= Complex64::new(nrm, 0.0);
+            q.set_column(j, &cj);
+        }
+    }
+    Ok((q.rows(0, d).into_owned(), q.rows(d, d).into_owned()))
+}

@@ -273,3 +273,29 @@ fn fixed_size_exponential_agrees() {
         assert!(err < 1e-13, "scale = {scale}: {err:e}");
     }
 }
+
+#[test]
+fn tabulated_potential_interpolates_to_the_eighth_order() {
+    use dressing::spectral::potential::Tabulated;
+    let u = PseudoMathieu { a: 1.3 };
+    let pi = std::f64::consts::PI;
+    for (n, tol) in [(256usize, 1e-11), (1024, 1e-14)] {
+        let step = pi / n as f64;
+        let samples = (0..n).map(|k| u.eval(k as f64 * step)).collect();
+        let tab = Tabulated::new(0.0, step, true, samples).unwrap();
+        assert_eq!(tab.period(), Some(pi));
+        assert!(tab.is_real() && tab.is_symmetric());
+        let mut worst: f64 = 0.0;
+        for k in 0..500 {
+            let x = -3.0 + 9.0 * k as f64 / 499.0;
+            worst = worst.max((tab.eval(x) - u.eval(x)).norm());
+        }
+        // 8-point Lagrange: error ≈ h⁸ max|U⁽⁸⁾|/8!·(node factor) with |U⁽⁸⁾| = 2⁸A
+        assert!(worst < tol, "n = {n}: {worst:e}");
+    }
+    // outside a non-periodic table the potential is not finite
+    let samples: Vec<CMat> = (0..16).map(|k| u.eval(k as f64 * 0.1)).collect();
+    let tab = Tabulated::new(0.0, 0.1, false, samples).unwrap();
+    assert!(tab.eval(1.4).iter().all(|z| z.re.is_finite()));
+    assert!(tab.eval(1.7)[(0, 0)].re.is_nan());
+}

@@ -157,3 +157,129 @@ impl Potential for ExoticOscillator {
         true
     }
 }
+
+/// A potential given by samples on a uniform grid, `U(x_start + k·step)`, evaluated by local
+/// Lagrange interpolation on 8 points (error O(step⁸) for smooth U). With a period T the table
+/// holds one period (`T = n·step`) and is extended periodically; otherwise it covers
+/// `[x_start, x_start + (n − 1)·step]` and is not finite outside (so that callers that sample
+/// beyond the table, e.g. the confinement check of the discrete solver, refuse it clearly).
+/// Used for potentials that have no closed form, such as Darboux transforms (u1) written by
+/// `dressing darboux`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tabulated {
+    d: usize,
+    x_start: f64,
+    step: f64,
+    period: Option<f64>,
+    samples: Vec<CMat>,
+    real: bool,
+    symmetric: bool,
+}
+
+/// Errors of a tabulated potential.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableError {
+    /// Too few samples.
+    #[error("a table needs at least 8 samples, found {0}")]
+    TooShort(usize),
+    /// The step is not positive or not finite.
+    #[error("the step {0} must be a positive finite number")]
+    Step(f64),
+    /// Samples of different sizes.
+    #[error("sample {0} has size {1}×{2}, but the first is {3}×{3}")]
+    Shape(usize, usize, usize, usize),
+    /// A non-finite sample.
+    #[error("sample {0} has an entry that is not finite")]
+    NonFinite(usize),
+}
+
+impl Tabulated {
+    /// Build from samples at `x_start + k·step`; with `periodic` the period is `n·step`.
+    pub fn new(
+        x_start: f64,
+        step: f64,
+        periodic: bool,
+        samples: Vec<CMat>,
+    ) -> Result<Self, TableError> {
+        if samples.len() < 8 {
+            return Err(TableError::TooShort(samples.len()));
+        }
+        if !(step.is_finite() && step > 0.0 && x_start.is_finite()) {
+            return Err(TableError::Step(step));
+        }
+        let d = samples[0].nrows();
+        for (k, m) in samples.iter().enumerate() {
+            if m.nrows() != d || m.ncols() != d {
+                return Err(TableError::Shape(k, m.nrows(), m.ncols(), d));
+            }
+            if m.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                return Err(TableError::NonFinite(k));
+            }
+        }
+        let real = samples.iter().all(|m| m.iter().all(|z| z.im == 0.0));
+        let symmetric = samples
+            .iter()
+            .all(|m| (m - m.transpose()).norm() <= 1e-14 * m.norm());
+        let period = periodic.then_some(step * samples.len() as f64);
+        Ok(Tabulated {
+            d,
+            x_start,
+            step,
+            period,
+            samples,
+            real,
+            symmetric,
+        })
+    }
+
+    /// The samples.
+    pub fn samples(&self) -> &[CMat] {
+        &self.samples
+    }
+}
+
+impl Potential for Tabulated {
+    fn dim(&self) -> usize {
+        self.d
+    }
+    fn eval_into(&self, x: f64, out: &mut CMat) {
+        let n = self.samples.len();
+        let t = (x - self.x_start) / self.step;
+        let (base, t_local) = match self.period {
+            Some(_) => {
+                let tw = t.rem_euclid(n as f64);
+                let b = tw.floor() as i64 - 3;
+                (b, tw - b as f64)
+            }
+            None => {
+                if !(t >= -1e-9 && t <= (n - 1) as f64 + 1e-9) {
+                    out.fill(Complex64::new(f64::NAN, f64::NAN));
+                    return;
+                }
+                let b = (t.floor() as i64 - 3).clamp(0, n as i64 - 8);
+                (b, t - b as f64)
+            }
+        };
+        out.fill(Complex64::new(0.0, 0.0));
+        for j in 0..8i64 {
+            // Lagrange weight of node j at t_local (nodes 0..7)
+            let mut w = 1.0;
+            for m in 0..8i64 {
+                if m != j {
+                    w *= (t_local - m as f64) / (j - m) as f64;
+                }
+            }
+            let idx = (base + j).rem_euclid(n as i64) as usize;
+            *out += &self.samples[idx] * Complex64::new(w, 0.0);
+        }
+    }
+    fn period(&self) -> Option<f64> {
+        self.period
+    }
+    fn is_real(&self) -> bool {
+        self.real
+    }
+    fn is_symmetric(&self) -> bool {
+        self.symmetric
+    }
+}

@@ -1,0 +1,150 @@
+//! `dressing darboux PROBLEM.toml --beta B --out NEW.toml`: the matrix Darboux transformation
+//! (u1) Ũ = U + 2F' of a periodic potential, written as a problem file that the other
+//! commands accept (a `[potential.table]` over one period).
+
+use crate::error::UserError;
+use crate::load::{self, System};
+use crate::output::{csv_num, write_atomic};
+use dressing::darboux::{diagonal_lambda, floquet_frame, DarbouxOptions, DarbouxTransform};
+use dressing::ode::magnus::MagnusOrder;
+use dressing::spectral::floquet::Monodromy;
+use dressing::spectral::Potential;
+use num_complex::Complex64;
+use std::path::PathBuf;
+
+/// Options of `darboux`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct DarbouxArgs {
+    /// The problem file with a periodic [potential] (or a [named] potential).
+    pub problem: PathBuf,
+    /// The spectral parameter β of Λ = βI (phiU2), below the spectrum of L.
+    #[arg(long, allow_hyphen_values = true)]
+    pub beta: f64,
+    /// Where to write the new problem file.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Number of samples of Ũ over one period.
+    #[arg(long, default_value_t = 1024)]
+    pub samples: usize,
+}
+
+fn entry(z: Complex64) -> String {
+    if z.im == 0.0 {
+        csv_num(z.re)
+    } else {
+        format!(
+            "\"{}{}{}i\"",
+            csv_num(z.re),
+            if z.im < 0.0 { "" } else { "+" },
+            csv_num(z.im)
+        )
+    }
+}
+
+/// Run `darboux`.
+pub fn darboux(args: &DarbouxArgs) -> Result<String, UserError> {
+    let file = &args.problem;
+    let prob = load::load(file)?;
+    let spec = match &prob.system {
+        System::Potential(p) => p.clone(),
+        _ => {
+            return Err(UserError::file(
+                file,
+                "darboux transforms a periodic [potential] (or a [named] potential)",
+            ))
+        }
+    };
+    let u = spec.potential.clone();
+    let t = u.period().ok_or_else(|| {
+        UserError::file(file, "darboux needs a periodic potential (give `period`)")
+    })?;
+    if !args.beta.is_finite() {
+        return Err(UserError::usage("--beta must be a finite number"));
+    }
+    if args.samples < 8 {
+        return Err(UserError {
+            file: None,
+            field: Some("--samples".into()),
+            message: "must be at least 8".into(),
+        });
+    }
+    let (mono, _) = Monodromy::converged(u.as_ref(), MagnusOrder::Six, &[args.beta], 1e-13)
+        .map_err(|e| UserError::file(file, e))?;
+    let (phi0, dphi0) = floquet_frame(&mono, args.beta).map_err(|e| UserError::file(file, e))?;
+    let d = u.dim();
+    let lambda = diagonal_lambda(&vec![Complex64::new(args.beta, 0.0); d]);
+    let dt = DarbouxTransform::new(
+        u.clone(),
+        &lambda,
+        &phi0,
+        &dphi0,
+        0.0,
+        t,
+        &DarbouxOptions::default(),
+    )
+    .map_err(|e| {
+        UserError::file(
+            file,
+            format!("the Darboux transformation at β = {}: {e}", args.beta),
+        )
+    })?;
+    if dt.period().is_none() {
+        return Err(UserError {
+            file: Some(file.clone()),
+            field: Some("--beta".into()),
+            message: format!(
+                "at β = {} the Floquet frame is not periodic (defect {:.1e}): β must lie below the \
+                 spectrum, where d multipliers leave the unit circle",
+                args.beta,
+                dt.floquet_defect().unwrap_or(f64::INFINITY)
+            ),
+        });
+    }
+    let n = args.samples;
+    let step = t / n as f64;
+    let mut text = format!(
+        "# Written by `dressing darboux`: the matrix Darboux transformation (u1) Ũ = U + 2F' of\n\
+         # {} (from {}), with Λ = {}·I (phiU2) and φ spanning the growing Floquet solutions at\n\
+         # that β (phiB), so that Ũ keeps the period {t} and the spectrum of U.\n\
+         # {n} samples over one period; evaluated by 8-point Lagrange interpolation.\n\
+         title = \"Darboux transform at beta = {} of {}\"\n\n[potential.table]\nx_start = 0.0\nstep = {}\nperiodic = true\nU = [\n",
+        spec.description,
+        file.display(),
+        args.beta,
+        args.beta,
+        spec.description.replace('"', "'"),
+        csv_num(step)
+    );
+    let real = dt.is_real();
+    for k in 0..n {
+        // the transform's Potential evaluation returns the real / symmetrised part when Ũ was
+        // detected real / symmetric (the defects are round-off, reported below)
+        let m = dt.eval(k as f64 * step);
+        if m.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+            return Err(UserError::file(
+                file,
+                format!("Ũ is not finite at x = {}", k as f64 * step),
+            ));
+        }
+        let rows: Vec<String> = (0..d)
+            .map(|i| {
+                let row: Vec<String> = (0..d)
+                    .map(|j| {
+                        let z = m[(i, j)];
+                        entry(if real { Complex64::new(z.re, 0.0) } else { z })
+                    })
+                    .collect();
+                format!("[{}]", row.join(", "))
+            })
+            .collect();
+        text += &format!("  [{}],\n", rows.join(", "));
+    }
+    text += "]\n";
+    write_atomic(&args.out, text.as_bytes())?;
+    Ok(format!(
+        "wrote {} ({n} samples of the {d}×{d} potential Ũ over the period {t}; {}, asymmetry {:.1e})\n",
+        args.out.display(),
+        if real { "real" } else { "complex" },
+        dt.asymmetry()
+    ))
+}
