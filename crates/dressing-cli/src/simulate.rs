@@ -246,14 +246,12 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
                 traj.xs.len()
             ),
         };
+        // the summary of what was computed still goes to stdout, before the error paragraph
+        print!("{summary}");
         return Err(UserError {
             file: Some(args.problem.clone()),
             field: None,
             message: format!("the integration stopped early: {e}. {kept}"),
-        })
-        .inspect_err(|_| {
-            // the summary still goes to stdout before the error paragraph
-            print!("{summary}");
         });
     }
     Ok(summary)

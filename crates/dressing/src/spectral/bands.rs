@@ -425,7 +425,7 @@ pub fn band_structure_with_progress(
     }
     // closed gaps must sit inside bands
     closed.retain(|g| g.multiplicity > 0);
-    closed.sort_by(|a, b| a.lambda.partial_cmp(&b.lambda).unwrap());
+    closed.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
 
     // bands between consecutive edges
     let mut cuts = vec![lo];

@@ -99,6 +99,6 @@ pub fn eigenvalues(
         .copied()
         .filter(|l| *l <= lambda_max)
         .collect();
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v.sort_by(|a, b| a.total_cmp(b));
     Ok(v)
 }
