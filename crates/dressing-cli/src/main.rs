@@ -6,6 +6,7 @@
 mod darboux;
 mod error;
 mod expr;
+mod figures;
 mod load;
 mod output;
 mod potential;
@@ -43,6 +44,8 @@ enum Command {
     /// List the named problems of the paper (for a [named] table), with their parameters and
     /// the equation each comes from.
     Examples(ExamplesArgs),
+    /// Render the paper's figures: OUT/figures/NAME.svg, NAME.png (2×) and OUT/data/NAME.csv.
+    Figures(figures::FiguresArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -95,6 +98,7 @@ fn main() -> ExitCode {
         Command::Eigen(a) => spectrum::eigen(a),
         Command::Examples(a) => examples(a),
         Command::Darboux(a) => darboux::darboux(a),
+        Command::Figures(a) => figures::figures(a),
     };
     match result {
         Ok(text) => {

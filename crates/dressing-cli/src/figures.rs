@@ -1,0 +1,929 @@
+//! `dressing figures`: the paper's figures as SVG, PNG (2× resolution) and CSV.
+//!
+//! Presentation only: every number comes from the `dressing` library. Each figure is first
+//! described as data ([`Figure`]: panels, curves, band strips, markers), then drawn by one
+//! renderer on the SVG and the bitmap backend of plotters, and its data written as CSV.
+//!
+//! The curves are drawn as smooth branches parametrised by the vertical variable (ρ or y),
+//! where each branch is a single-valued function: for (chareq) and (Spectop) the roots λ of
+//! the quadratic in λ, for (spectop) the eigenvalues λ of the Hermitian matrix
+//! `P + y²J² + iyM`, i.e. the real roots λ of `r(y²; λ) = 0` from the coefficients of
+//! `AlgebraicSpectrum`. This avoids the gaps a λ-grid trace leaves at the folds.
+
+use crate::error::UserError;
+use crate::output::{csv_num, write_atomic};
+use dressing::exact::{example1, example2};
+use dressing::spectral::algebraic::AlgebraicSpectrum;
+use dressing::spectral::Potential;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::{Path, PathBuf};
+
+/// The embedded font (DejaVu Sans, licence in `assets/DejaVuSans-LICENSE.txt`).
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+/// Arguments of `dressing figures`.
+#[derive(Debug, clap::Args)]
+pub struct FiguresArgs {
+    /// Output folder: writes OUT/figures/NAME.svg, OUT/figures/NAME.png and OUT/data/NAME.csv.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+const BLUE: RGBColor = RGBColor(31, 90, 170);
+const ORANGE: RGBColor = RGBColor(214, 110, 20);
+const GREEN: RGBColor = RGBColor(30, 140, 70);
+const PURPLE: RGBColor = RGBColor(130, 60, 160);
+const RED: RGBColor = RGBColor(200, 30, 30);
+const GREY_DARK: RGBColor = RGBColor(20, 20, 20);
+const GREY_MID: RGBColor = RGBColor(110, 110, 110);
+const GREY_LIGHT: RGBColor = RGBColor(185, 185, 185);
+
+/// A polyline made of pieces (clipped to the panel window).
+struct Curve {
+    label: Option<String>,
+    color: RGBColor,
+    pieces: Vec<Vec<(f64, f64)>>,
+}
+
+/// A filled rectangle in data coordinates.
+struct Rect {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    color: RGBColor,
+}
+
+/// A legend entry for rectangles (bands).
+struct Swatch {
+    label: String,
+    color: RGBColor,
+}
+
+struct Panel {
+    title: String,
+    x_desc: String,
+    y_desc: String,
+    x: (f64, f64),
+    y: (f64, f64),
+    curves: Vec<Curve>,
+    rects: Vec<Rect>,
+    swatches: Vec<Swatch>,
+    /// Markers (x, y) with a legend label.
+    markers: Vec<(f64, f64)>,
+    marker_label: Option<String>,
+    /// Free text at data coordinates.
+    texts: Vec<(f64, f64, String)>,
+    /// No y tick labels below this value (the strip area under the curves).
+    y_ticks_from: f64,
+}
+
+impl Panel {
+    fn new(title: String, x_desc: &str, y_desc: &str, x: (f64, f64), y: (f64, f64)) -> Self {
+        Panel {
+            title,
+            x_desc: x_desc.to_string(),
+            y_desc: y_desc.to_string(),
+            x,
+            y,
+            curves: Vec::new(),
+            rects: Vec::new(),
+            swatches: Vec::new(),
+            markers: Vec::new(),
+            marker_label: None,
+            texts: Vec::new(),
+            y_ticks_from: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Adds a curve, clipping the polyline to the window (pieces split where it leaves).
+    fn curve(&mut self, label: Option<String>, color: RGBColor, pts: &[(f64, f64)]) {
+        let pieces = clip_polyline(pts, self.x, self.y);
+        self.curves.push(Curve {
+            label,
+            color,
+            pieces,
+        });
+    }
+}
+
+struct Figure {
+    name: &'static str,
+    rows: usize,
+    cols: usize,
+    size: (u32, u32),
+    panels: Vec<Panel>,
+    csv_header: &'static str,
+    csv_rows: Vec<Vec<f64>>,
+}
+
+// ---------------------------------------------------------------------------------------------
+// Geometry helpers
+// ---------------------------------------------------------------------------------------------
+
+/// Liang–Barsky clipping of the segment p–q to the box; `None` if it misses.
+fn clip_segment(
+    p: (f64, f64),
+    q: (f64, f64),
+    x: (f64, f64),
+    y: (f64, f64),
+) -> Option<((f64, f64), (f64, f64))> {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let mut t0: f64 = 0.0;
+    let mut t1: f64 = 1.0;
+    for (pk, qk) in [
+        (-dx, p.0 - x.0),
+        (dx, x.1 - p.0),
+        (-dy, p.1 - y.0),
+        (dy, y.1 - p.1),
+    ] {
+        if pk == 0.0 {
+            if qk < 0.0 {
+                return None;
+            }
+        } else {
+            let t = qk / pk;
+            if pk < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then_some((
+        (p.0 + t0 * dx, p.1 + t0 * dy),
+        (p.0 + t1 * dx, p.1 + t1 * dy),
+    ))
+}
+
+fn clip_polyline(pts: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut cur: Vec<(f64, f64)> = Vec::new();
+    for w in pts.windows(2) {
+        let ok = w[0].0.is_finite() && w[0].1.is_finite() && w[1].0.is_finite();
+        match clip_segment(w[0], w[1], x, y).filter(|_| ok && w[1].1.is_finite()) {
+            Some((a, b)) => {
+                if cur.last() != Some(&a) {
+                    if cur.len() > 1 {
+                        out.push(std::mem::take(&mut cur));
+                    }
+                    cur.clear();
+                    cur.push(a);
+                }
+                cur.push(b);
+            }
+            None => {
+                if cur.len() > 1 {
+                    out.push(std::mem::take(&mut cur));
+                }
+                cur.clear();
+            }
+        }
+    }
+    if cur.len() > 1 {
+        out.push(cur);
+    }
+    out
+}
+
+fn grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..=n)
+        .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+        .collect()
+}
+
+/// Real roots of `Σ c_b t^b` (ascending coefficients, all roots known to be real), ascending:
+/// eigenvalues of the companion matrix, polished by Newton's method.
+fn real_roots(c: &[f64]) -> Vec<f64> {
+    let mut c = c.to_vec();
+    while c.len() > 1 && c[c.len() - 1] == 0.0 {
+        c.pop();
+    }
+    let d = c.len() - 1;
+    if d == 0 {
+        return Vec::new();
+    }
+    let lead = c[d];
+    let comp = nalgebra::DMatrix::<f64>::from_fn(d, d, |i, j| {
+        if i == 0 {
+            -c[d - 1 - j] / lead
+        } else if i == j + 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let eval = |t: f64| -> (f64, f64) {
+        let mut p = 0.0;
+        let mut dp = 0.0;
+        for &a in c.iter().rev() {
+            dp = dp * t + p;
+            p = p * t + a;
+        }
+        (p, dp)
+    };
+    let mut roots: Vec<f64> = comp
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| {
+            let mut t = z.re;
+            for _ in 0..3 {
+                let (p, dp) = eval(t);
+                if dp == 0.0 || !dp.is_finite() {
+                    break;
+                }
+                let nt = t - p / dp;
+                if !nt.is_finite() {
+                    break;
+                }
+                t = nt;
+            }
+            t
+        })
+        .collect();
+    roots.sort_by(f64::total_cmp);
+    roots
+}
+
+fn lib_err(what: &str, e: impl std::fmt::Display) -> UserError {
+    UserError::usage(format!("cannot compute the figure {what}: {e}"))
+}
+
+/// The λ-coefficients (ascending) of `r(y²; λ)` from the bivariate coefficients of r.
+fn lambda_poly(spec: &AlgebraicSpectrum, y: f64) -> Vec<f64> {
+    let d = spec.dim();
+    let z = y * y;
+    (0..=d)
+        .map(|b| {
+            (0..=d - b)
+                .rev()
+                .fold(0.0, |acc, k| acc * z + spec.r_coefficient(k, b))
+        })
+        .collect()
+}
+
+fn band_color(m: usize, max: usize) -> RGBColor {
+    if m >= max {
+        GREY_DARK
+    } else if max > 4 && m + 2 == max {
+        GREY_MID
+    } else {
+        GREY_LIGHT
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The figures
+// ---------------------------------------------------------------------------------------------
+
+fn pseudo_mathieu() -> Result<Figure, UserError> {
+    let mut panels = Vec::new();
+    let mut rows = Vec::new();
+    let (lx, ly) = ((-3.0, 16.0), (-3.5, 3.5));
+    for (pi, a) in [1.0_f64, 2.0, 3.0].into_iter().enumerate() {
+        let mut p = Panel::new(format!("A = {a}"), "λ", "ρ", lx, ly);
+        // λ±(ρ) = 1 + ρ² ± √(4ρ² + A²): (chareq) as a quadratic in λ.
+        let rhos = grid(ly.0, ly.1, 1400);
+        for (bi, sign) in [-1.0_f64, 1.0].into_iter().enumerate() {
+            let pts: Vec<(f64, f64)> = rhos
+                .iter()
+                .map(|&r| (1.0 + r * r + sign * (4.0 * r * r + a * a).sqrt(), r))
+                .collect();
+            for &(l, r) in &pts {
+                let res = example2::chareq(a, r.into(), l.into()).norm();
+                debug_assert!(res < 1e-6 * (1.0 + l * l));
+                rows.push(vec![pi as f64, 0.0, bi as f64, l, r]);
+            }
+            let label = (pi == 0).then(|| {
+                if sign < 0.0 {
+                    "λ₋(ρ) = 1 + ρ² − √(4ρ² + A²)".to_string()
+                } else {
+                    "λ₊(ρ) = 1 + ρ² + √(4ρ² + A²)".to_string()
+                }
+            });
+            let color = if sign < 0.0 { BLUE } else { ORANGE };
+            p.curve(label, color, &pts);
+        }
+        let bands = example2::bands(a).map_err(|e| lib_err("pseudo-mathieu", e))?;
+        let th = 0.12;
+        for b in &bands {
+            let hi = b.hi.min(lx.1);
+            rows.push(vec![pi as f64, 1.0, b.multiplicity as f64, b.lo, hi]);
+            p.rects.push(Rect {
+                x0: b.lo,
+                x1: hi,
+                y0: -th,
+                y1: th,
+                color: band_color(b.multiplicity, 4),
+            });
+        }
+        if pi == 0 {
+            p.swatches.push(Swatch {
+                label: "band, multiplicity 4".into(),
+                color: GREY_DARK,
+            });
+            p.swatches.push(Swatch {
+                label: "band, multiplicity 2".into(),
+                color: GREY_LIGHT,
+            });
+            p.marker_label = Some("closed gap (ρ ∈ ℤ)".into());
+        }
+        let gaps = example2::closed_gaps(a, 4).map_err(|e| lib_err("pseudo-mathieu", e))?;
+        for g in gaps.iter().filter(|g| g.lambda > lx.0 && g.lambda < lx.1) {
+            rows.push(vec![pi as f64, 2.0, g.multiplicity as f64, g.lambda, 0.0]);
+            p.markers.push((g.lambda, 0.0));
+        }
+        panels.push(p);
+    }
+    Ok(Figure {
+        name: "pseudo-mathieu",
+        rows: 1,
+        cols: 3,
+        size: (1500, 600),
+        panels,
+        csv_header: "panel,kind,index,x,y",
+        csv_rows: rows,
+    })
+}
+
+fn oscillator_potential() -> Result<Figure, UserError> {
+    let osc = example2::OscillatorChain::from_gamma(1.0, 0.5, 0.05, 0.0)
+        .map_err(|e| lib_err("oscillator-potential", e))?;
+    let pot = osc.exotic_oscillator();
+    let xs = grid(-15.0, 15.0, 3000);
+    let mut u22 = Vec::new();
+    let mut u11 = Vec::new();
+    let mut u12 = Vec::new();
+    let mut rows = Vec::new();
+    for &x in &xs {
+        let u = pot.eval(x);
+        let a = u[(0, 0)].re;
+        let b = u[(0, 1)].re;
+        let c = u[(1, 1)].re;
+        rows.push(vec![x, a, b, c]);
+        u11.push((x, a));
+        u22.push((x, c));
+        u12.push((x, b));
+    }
+    let ymax11 = u11.iter().chain(&u22).fold(0.0_f64, |m, p| m.max(p.1));
+    let ymin11 = u11.iter().chain(&u22).fold(0.0_f64, |m, p| m.min(p.1));
+    let ymax12 = u12.iter().fold(0.0_f64, |m, p| m.max(p.1.abs()));
+    let title = "α = 1, k = 0.5, γ = 0.05, ω₁ − ω₀ = 0";
+    let mut p1 = Panel::new(
+        format!("diagonal of (pot2), {title}"),
+        "x",
+        "U₁₁, U₂₂",
+        (-15.0, 15.0),
+        (ymin11 - 0.05 * ymax11, 1.05 * ymax11),
+    );
+    p1.curve(Some("U₁₁(x)".into()), BLUE, &u11);
+    p1.curve(Some("U₂₂(x) (for comparison)".into()), GREY_LIGHT, &u22);
+    let mut p2 = Panel::new(
+        format!("U₁₂ of (pot2), {title}"),
+        "x",
+        "U₁₂",
+        (-15.0, 15.0),
+        (-1.08 * ymax12, 1.08 * ymax12),
+    );
+    p2.curve(Some("U₁₂(x)".into()), ORANGE, &u12);
+    Ok(Figure {
+        name: "oscillator-potential",
+        rows: 2,
+        cols: 1,
+        size: (1100, 840),
+        panels: vec![p1, p2],
+        csv_header: "x,U11,U12,U22",
+        csv_rows: rows,
+    })
+}
+
+fn oscillator_phieq() -> Result<Figure, UserError> {
+    let xs = grid(-60.0, 60.0, 12000);
+    let sols = example2::phieq_figure(&xs).map_err(|e| lib_err("oscillator-phieq", e))?;
+    let rows: Vec<Vec<f64>> = xs
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| vec![x, sols[0][i], sols[1][i], sols[2][i], sols[3][i]])
+        .collect();
+    let labels = [
+        "(φ(0), φ′(0)) = (1, 0)",
+        "(φ(0), φ′(0)) = (0, 1)",
+        "(φ(0), φ′(0)) = (i, 0)",
+        "(φ(0), φ′(0)) = (0, i)",
+    ];
+    let colors = [BLUE, ORANGE, GREEN, PURPLE];
+    let mut panels = Vec::new();
+    for (pi, pair) in [[0usize, 1], [2, 3]].into_iter().enumerate() {
+        let m = pair
+            .iter()
+            .flat_map(|&s| sols[s].iter())
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        let mut p = Panel::new(
+            format!(
+                "Re φ, solutions of (phieq), k = 0.5, γ = 0.05 ({})",
+                if pi == 0 {
+                    "real data"
+                } else {
+                    "imaginary data"
+                }
+            ),
+            "x",
+            "Re φ",
+            (-60.0, 60.0),
+            (-1.1 * m, 1.1 * m),
+        );
+        for &s in &pair {
+            let pts: Vec<(f64, f64)> = xs.iter().copied().zip(sols[s].iter().copied()).collect();
+            p.curve(Some(labels[s].into()), colors[s], &pts);
+        }
+        panels.push(p);
+    }
+    Ok(Figure {
+        name: "oscillator-phieq",
+        rows: 2,
+        cols: 1,
+        size: (1100, 840),
+        panels,
+        csv_header: "x,re_phi_1_0,re_phi_0_1,re_phi_i_0,re_phi_0_i",
+        csv_rows: rows,
+    })
+}
+
+fn top2d_curves() -> Result<Figure, UserError> {
+    let (delta, r) = (0.5, 10.0);
+    let mut panels = Vec::new();
+    let mut rows = Vec::new();
+    for (pi, (h, lx, ly)) in [
+        (10.0, (-30.0, 40.0), (-9.0, 9.0)),
+        (100.0, (-40.0, 40.0), (-15.0, 15.0)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let what = "top2d-curves";
+        let top = example1::Top2d::from_spectral(1.0, delta, r, h).map_err(|e| lib_err(what, e))?;
+        let curve = top.spectral_curve();
+        let formula = example1::BandFormula::new(delta, r, h).map_err(|e| lib_err(what, e))?;
+        let spec = AlgebraicSpectrum::from_top(
+            &top.top().map_err(|e| lib_err(what, e))?,
+            &top.top_state(0.0),
+        )
+        .map_err(|e| lib_err(what, e))?;
+        let span = ly.1 - ly.0;
+        let y_lo = ly.0 - 0.13 * span;
+        let strip_lo = y_lo + 0.025 * span;
+        let strip_hi = y_lo + 0.06 * span;
+        let mut p = Panel::new(
+            format!("(Spectop), δ = 1/2, R = 10, h = {h}"),
+            "λ",
+            "ρ (real)",
+            lx,
+            (y_lo, ly.1),
+        );
+        p.y_ticks_from = ly.0;
+        // (Spectop) as a quadratic in λ: λ² − cρ²λ + ρ⁴ − hρ² − R² = 0, c = δ + 1/δ.
+        let c = delta + 1.0 / delta;
+        let rhos = grid(ly.0, ly.1, 1600);
+        for (bi, sign) in [-1.0_f64, 1.0].into_iter().enumerate() {
+            let pts: Vec<(f64, f64)> = rhos
+                .iter()
+                .map(|&q| {
+                    let z = q * q;
+                    let disc = (c * c - 4.0) * z * z + 4.0 * h * z + 4.0 * r * r;
+                    (0.5 * (c * z + sign * disc.sqrt()), q)
+                })
+                .collect();
+            for &(l, q) in &pts {
+                let k = curve.rho_coefficients(l);
+                let res = k[0] * q.powi(4) + k[1] * q * q + k[2];
+                debug_assert!(res.abs() < 1e-6 * (1.0 + l * l + q.powi(4)));
+                rows.push(vec![pi as f64, 0.0, bi as f64, l, q]);
+            }
+            let label =
+                (pi == 0).then(|| format!("branch λ{} (ρ)", if sign < 0.0 { "₋" } else { "₊" }));
+            p.curve(label, if sign < 0.0 { BLUE } else { ORANGE }, &pts);
+        }
+        let th = 0.012 * (ly.1 - ly.0);
+        for b in formula.bands() {
+            let hi = b.hi.min(lx.1);
+            rows.push(vec![pi as f64, 1.0, b.multiplicity as f64, b.lo, hi]);
+            p.rects.push(Rect {
+                x0: b.lo,
+                x1: hi,
+                y0: -th,
+                y1: th,
+                color: band_color(b.multiplicity, 4),
+            });
+        }
+        // The independent strip: AlgebraicSpectrum's Sturm count on a λ grid.
+        let lams = grid(lx.0, lx.1, 1400);
+        let step = (lx.1 - lx.0) / 1400.0;
+        for &l in &lams {
+            let m = spec.multiplicity(l);
+            rows.push(vec![pi as f64, 3.0, m as f64, l, 0.0]);
+            if m > 0 {
+                p.rects.push(Rect {
+                    x0: l - 0.5 * step,
+                    x1: l + 0.5 * step,
+                    y0: strip_lo,
+                    y1: strip_hi,
+                    color: band_color(m, 4),
+                });
+            }
+        }
+        p.texts.push((
+            lx.0 + 0.02 * (lx.1 - lx.0),
+            strip_hi + 0.035 * span,
+            "multiplicity by the Sturm count of AlgebraicSpectrum".into(),
+        ));
+        if let Some(l0) = formula.lambda0 {
+            p.texts
+                .push((l0 + 1.0, 0.0 + 2.5 * th, format!("λ₀ = {l0:.4}")));
+            p.markers.push((l0, 0.0));
+            p.marker_label = Some("λ₀ (lowest edge)".into());
+        }
+        if pi == 0 {
+            p.swatches.push(Swatch {
+                label: "multiplicity 4".into(),
+                color: GREY_DARK,
+            });
+            p.swatches.push(Swatch {
+                label: "multiplicity 2".into(),
+                color: GREY_LIGHT,
+            });
+        }
+        panels.push(p);
+    }
+    Ok(Figure {
+        name: "top2d-curves",
+        rows: 1,
+        cols: 2,
+        size: (1400, 640),
+        panels,
+        csv_header: "panel,kind,index,x,y",
+        csv_rows: rows,
+    })
+}
+
+fn top3d_curves() -> Result<Figure, UserError> {
+    let what = "top3d-curves";
+    let windows = [(-15.0, 50.0), (-35.0, 50.0), (-15.0, 45.0), (-35.0, 70.0)];
+    let ymax = 11.0;
+    let colors = [BLUE, ORANGE, GREEN];
+    let mut panels = Vec::new();
+    let mut rows = Vec::new();
+    for (n, lx) in windows.into_iter().enumerate() {
+        let (top, state) = example1::top3d(n + 1).map_err(|e| lib_err(what, e))?;
+        let spec = AlgebraicSpectrum::from_top(&top, &state).map_err(|e| lib_err(what, e))?;
+        let d = spec.dim();
+        let ly = (-ymax, ymax);
+        let set = &example1::TOP3D_SETS[n];
+        let g = |v: &[f64]| v.iter().map(|x| tick(*x)).collect::<Vec<_>>().join(", ");
+        let title = format!(
+            "set {}: J = ({}), u = ({}), v = ({}), ω = ({})",
+            n + 1,
+            g(&set.j),
+            g(&set.u),
+            g(&set.v),
+            g(&set.omega)
+        );
+        let mut p = Panel::new(title, "λ", "y = Im μ  (μ = iy)", lx, ly);
+        let ys = grid(-ymax, ymax, 1400);
+        let mut branches: Vec<Vec<(f64, f64)>> = vec![Vec::new(); d];
+        for &y in &ys {
+            let roots = real_roots(&lambda_poly(&spec, y));
+            for (k, &l) in roots.iter().enumerate().take(d) {
+                branches[k].push((l, y));
+                rows.push(vec![n as f64 + 1.0, 0.0, k as f64, l, y]);
+            }
+        }
+        for (k, b) in branches.iter().enumerate() {
+            let label = (n == 0).then(|| format!("branch {}", k + 1));
+            p.curve(label, colors[k % 3], b);
+        }
+        let th = 0.012 * (ly.1 - ly.0);
+        for b in spec.bands(lx.0, lx.1) {
+            rows.push(vec![n as f64 + 1.0, 1.0, b.multiplicity as f64, b.lo, b.hi]);
+            p.rects.push(Rect {
+                x0: b.lo,
+                x1: b.hi,
+                y0: -th,
+                y1: th,
+                color: band_color(b.multiplicity, 2 * d),
+            });
+        }
+        if n == 0 {
+            for (m, c) in [(6, GREY_DARK), (4, GREY_MID), (2, GREY_LIGHT)] {
+                p.swatches.push(Swatch {
+                    label: format!("multiplicity {m}"),
+                    color: c,
+                });
+            }
+        }
+        panels.push(p);
+    }
+    Ok(Figure {
+        name: "top3d-curves",
+        rows: 2,
+        cols: 2,
+        size: (1300, 1040),
+        panels,
+        csv_header: "set,kind,index,x,y",
+        csv_rows: rows,
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rendering
+// ---------------------------------------------------------------------------------------------
+
+type DynErr = Box<dyn std::error::Error>;
+
+fn font(size: f64, s: f64) -> TextStyle<'static> {
+    (FAMILY, size * s).into_font().into()
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    s: f64,
+) -> Result<(), DynErr>
+where
+    DB::ErrorType: 'static,
+{
+    let si = |v: f64| (v * s).round() as u32;
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, font(17.0, s))
+        .margin(si(12.0))
+        .x_label_area_size(si(44.0))
+        .y_label_area_size(si(58.0))
+        .build_cartesian_2d(p.x.0..p.x.1, p.y.0..p.y.1)?;
+    chart
+        .configure_mesh()
+        .x_desc(p.x_desc.as_str())
+        .y_desc(p.y_desc.as_str())
+        .label_style(font(13.0, s))
+        .axis_desc_style(font(16.0, s))
+        .x_labels(9)
+        .y_labels(8)
+        .bold_line_style(RGBColor(225, 225, 225).stroke_width(si(1.0)))
+        .light_line_style(RGBColor(243, 243, 243).stroke_width(si(1.0)))
+        .axis_style(BLACK.stroke_width(si(1.0)))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| {
+            if *v < p.y_ticks_from - 1e-9 {
+                String::new()
+            } else {
+                tick(*v)
+            }
+        })
+        .draw()?;
+    // the axis line y = 0 when inside
+    if p.y.0 < 0.0 && p.y.1 > 0.0 {
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(p.x.0, 0.0), (p.x.1, 0.0)],
+            RGBColor(150, 150, 150).stroke_width(si(1.0)),
+        )))?;
+    }
+    chart.draw_series(
+        p.rects
+            .iter()
+            .map(|r| Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], r.color.filled())),
+    )?;
+    for c in &p.curves {
+        let style = c.color.stroke_width(si(2.0));
+        for piece in &c.pieces {
+            chart.draw_series(LineSeries::new(piece.iter().copied(), style))?;
+        }
+    }
+    if !p.markers.is_empty() {
+        let r = si(5.0);
+        chart.draw_series(
+            p.markers
+                .iter()
+                .map(|&(x, y)| Circle::new((x, y), r, RED.stroke_width(si(2.0)))),
+        )?;
+    }
+    for (x, y, t) in &p.texts {
+        chart.draw_series(std::iter::once(Text::new(
+            t.clone(),
+            (*x, *y),
+            font(12.0, s),
+        )))?;
+    }
+    Ok(())
+}
+
+/// Height of the shared legend row under the panels (at scale 1).
+const LEGEND_H: f64 = 40.0;
+
+enum LegendItem {
+    Line(RGBColor, String),
+    Band(RGBColor, String),
+    Marker(String),
+}
+
+impl LegendItem {
+    fn label(&self) -> &str {
+        match self {
+            LegendItem::Line(_, l) | LegendItem::Band(_, l) | LegendItem::Marker(l) => l,
+        }
+    }
+}
+
+/// The legend entries of all panels, in order (curves, bands, markers), without repeats.
+fn legend_items(f: &Figure) -> Vec<LegendItem> {
+    let mut v: Vec<LegendItem> = Vec::new();
+    for p in &f.panels {
+        for c in &p.curves {
+            if let Some(l) = &c.label {
+                v.push(LegendItem::Line(c.color, l.clone()));
+            }
+        }
+    }
+    for p in &f.panels {
+        for sw in &p.swatches {
+            v.push(LegendItem::Band(sw.color, sw.label.clone()));
+        }
+    }
+    for p in &f.panels {
+        if let Some(l) = &p.marker_label {
+            v.push(LegendItem::Marker(l.clone()));
+        }
+    }
+    let mut out: Vec<LegendItem> = Vec::new();
+    for it in v {
+        if !out.iter().any(|o| o.label() == it.label()) {
+            out.push(it);
+        }
+    }
+    out
+}
+
+/// One centred row: a key (line, band swatch or marker) and its label per entry.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    items: &[LegendItem],
+    s: f64,
+) -> Result<(), DynErr>
+where
+    DB::ErrorType: 'static,
+{
+    if items.is_empty() {
+        return Ok(());
+    }
+    let si = |v: f64| (v * s).round() as i32;
+    let style = font(14.0, s).pos(Pos::new(HPos::Left, VPos::Center));
+    let key = si(26.0);
+    let gap = si(8.0);
+    let sep = si(28.0);
+    let mut widths = Vec::new();
+    for it in items {
+        let (w, _) = area.estimate_text_size(it.label(), &style)?;
+        widths.push(w as i32);
+    }
+    let total: i32 =
+        widths.iter().map(|w| key + gap + w).sum::<i32>() + sep * (items.len() as i32 - 1);
+    let (aw, ah) = area.dim_in_pixel();
+    let mut x = ((aw as i32 - total) / 2).max(si(4.0));
+    let y = ah as i32 / 2;
+    for (it, w) in items.iter().zip(widths) {
+        match it {
+            LegendItem::Line(c, _) => {
+                area.draw(&PathElement::new(
+                    vec![(x, y), (x + key, y)],
+                    c.stroke_width(si(2.5) as u32),
+                ))?;
+            }
+            LegendItem::Band(c, _) => {
+                area.draw(&Rectangle::new(
+                    [(x, y - si(6.0)), (x + key, y + si(6.0))],
+                    c.filled(),
+                ))?;
+            }
+            LegendItem::Marker(_) => {
+                area.draw(&Circle::new(
+                    (x + key / 2, y),
+                    si(5.0) as u32,
+                    RED.stroke_width(si(2.0) as u32),
+                ))?;
+            }
+        }
+        area.draw(&Text::new(
+            it.label().to_string(),
+            (x + key + gap, y),
+            style.clone(),
+        ))?;
+        x += key + gap + w + sep;
+    }
+    Ok(())
+}
+
+/// A tick label: integers without decimals, otherwise the shortest of a few decimals.
+fn tick(v: f64) -> String {
+    let v = if v.abs() < 1e-9 { 0.0 } else { v };
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{}", v.round() as i64)
+    } else {
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn draw_figure<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    f: &Figure,
+    s: f64,
+) -> Result<(), DynErr>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (_, h) = root.dim_in_pixel();
+    let (main, bottom) = root.split_vertically(h - (LEGEND_H * s) as u32);
+    let areas = main.split_evenly((f.rows, f.cols));
+    for (a, p) in areas.iter().zip(&f.panels) {
+        draw_panel(a, p, s)?;
+    }
+    draw_legend(&bottom, &legend_items(f), s)?;
+    root.present()?;
+    Ok(())
+}
+
+fn render_svg(f: &Figure) -> Result<String, DynErr> {
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, f.size).into_drawing_area();
+        draw_figure(root, f, 1.0)?;
+    }
+    Ok(buf)
+}
+
+fn render_png(f: &Figure, path: &Path) -> Result<(), DynErr> {
+    let root = BitMapBackend::new(path, (2 * f.size.0, 2 * f.size.1)).into_drawing_area();
+    draw_figure(root, f, 2.0)
+}
+
+fn csv_text(f: &Figure) -> String {
+    let mut s = String::new();
+    s += f.csv_header;
+    s.push('\n');
+    for r in &f.csv_rows {
+        let line: Vec<String> = r.iter().map(|&v| csv_num(v)).collect();
+        s += &line.join(",");
+        s.push('\n');
+    }
+    s
+}
+
+fn write_figure(out: &Path, f: &Figure) -> Result<(), UserError> {
+    let fig_dir = out.join("figures");
+    let svg_path = fig_dir.join(format!("{}.svg", f.name));
+    let png_path = fig_dir.join(format!("{}.png", f.name));
+    let csv_path = out.join("data").join(format!("{}.csv", f.name));
+    let svg = render_svg(f)
+        .map_err(|e| UserError::file(&svg_path, format!("cannot draw the figure: {e}")))?;
+    write_atomic(&svg_path, svg.as_bytes())?;
+    // the bitmap backend writes the PNG itself: into a temporary file, then a rename
+    let tmp = fig_dir.join(format!(".{}.png.{}.tmp.png", f.name, std::process::id()));
+    render_png(f, &tmp).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        UserError::file(&png_path, format!("cannot draw the figure: {e}"))
+    })?;
+    std::fs::rename(&tmp, &png_path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        UserError::file(&png_path, format!("cannot write the output file: {e}"))
+    })?;
+    write_atomic(&csv_path, csv_text(f).as_bytes())
+}
+
+/// `dressing figures --out DIR`.
+pub fn figures(args: &FiguresArgs) -> Result<String, UserError> {
+    plotters::style::register_font(FAMILY, FontStyle::Normal, FONT)
+        .map_err(|_| UserError::usage("the embedded font cannot be loaded"))?;
+    for sub in ["figures", "data"] {
+        let d = args.out.join(sub);
+        std::fs::create_dir_all(&d)
+            .map_err(|e| UserError::file(&d, format!("cannot create the output folder: {e}")))?;
+    }
+    let builders: [fn() -> Result<Figure, UserError>; 5] = [
+        pseudo_mathieu,
+        oscillator_potential,
+        oscillator_phieq,
+        top2d_curves,
+        top3d_curves,
+    ];
+    let mut report = String::new();
+    for b in builders {
+        let f = b()?;
+        write_figure(&args.out, &f)?;
+        report += &format!(
+            "{0}: figures/{0}.svg, figures/{0}.png, data/{0}.csv\n",
+            f.name
+        );
+    }
+    Ok(report)
+}
