@@ -12,6 +12,7 @@ mod output;
 mod potential;
 mod problem;
 mod progress;
+mod report;
 mod simulate;
 mod spectrum;
 
@@ -46,6 +47,9 @@ enum Command {
     Examples(ExamplesArgs),
     /// Render the paper's figures: OUT/figures/NAME.svg, NAME.png (2×) and OUT/data/NAME.csv.
     Figures(figures::FiguresArgs),
+    /// Recompute the paper's claims: DIR/claims.json, a self-contained DIR/index.html with the
+    /// errata and the figures, and the figures and data (default DIR: report/).
+    Reproduce(report::ReproduceArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -99,6 +103,7 @@ fn main() -> ExitCode {
         Command::Examples(a) => examples(a),
         Command::Darboux(a) => darboux::darboux(a),
         Command::Figures(a) => figures::figures(a),
+        Command::Reproduce(a) => report::reproduce(a),
     };
     match result {
         Ok(text) => {

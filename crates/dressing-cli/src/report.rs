@@ -1,0 +1,919 @@
+//! `dressing reproduce --out DIR`: recompute the paper's checkable claims, write
+//! DIR/claims.json and a self-contained DIR/index.html (errata, summary, one section per
+//! section of the paper with its figures inline), plus the figures and data via `figures`.
+//!
+//! Every computed value comes from a numerical route (Floquet scan, Hermite–Galerkin levels,
+//! the algebraic route of Theorem 3, DOP853) independent of the closed form it is compared to.
+
+use crate::error::UserError;
+use crate::figures::{self, FiguresArgs};
+use crate::output::{json_num, write_atomic};
+use crate::progress::Bar;
+use dressing::chain::{Chain, ChainState};
+use dressing::exact::example1::{top3d, BandFormula, Top2d};
+use dressing::exact::example2::{self, disc_levels, OscillatorChain};
+use dressing::exact::example3::{Soliton, SolitonBranch};
+use dressing::lax::{chain_invariants, top_invariants};
+use dressing::linalg::CMat;
+use dressing::ode::magnus::MagnusOrder;
+use dressing::ode::{Control, Dop853, Dop853Options};
+use dressing::painleve::{CaseA, CaseB};
+use dressing::spectral::algebraic::AlgebraicSpectrum;
+use dressing::spectral::bands::{band_structure, BandOptions, BandStructure, EdgeKind};
+use dressing::spectral::discrete::oscillator_levels;
+use dressing::spectral::floquet::Monodromy;
+use dressing::spectral::potential::PseudoMathieu;
+use dressing::spectral::solution::SolutionPotential;
+use dressing::spectral::Potential;
+use num_complex::Complex64;
+use serde_json::{json, Value};
+use std::path::PathBuf;
+
+/// The errata, shown first in the report.
+static ERRATA: &str = include_str!("../../../docs/errata.md");
+
+/// Arguments of `dressing reproduce`.
+#[derive(Debug, clap::Args)]
+pub struct ReproduceArgs {
+    /// Output folder: writes DIR/claims.json, DIR/index.html, DIR/figures/ and DIR/data/.
+    #[arg(long, value_name = "DIR", default_value = "report")]
+    pub out: PathBuf,
+}
+
+/// One claim of the paper, recomputed.
+struct Claim {
+    id: &'static str,
+    section: &'static str,
+    label: &'static str,
+    statement: String,
+    expected: Value,
+    computed: Value,
+    error: f64,
+    tolerance: f64,
+}
+
+impl Claim {
+    fn pass(&self) -> bool {
+        self.error.is_finite() && self.error <= self.tolerance
+    }
+}
+
+/// The paper's sections in the report: key, title, figures shown there.
+const SECTIONS: [(&str, &str, &[&str]); 8] = [
+    (
+        "example1-2d",
+        "Example 1: the 2-D top and its band spectrum",
+        &["top2d-curves"],
+    ),
+    (
+        "example1-3d",
+        "Example 1: the 3-D top, multiplicity above spec P",
+        &["top3d-curves"],
+    ),
+    (
+        "theorem3",
+        "Theorem 3: Floquet and algebraic multiplicities",
+        &[],
+    ),
+    (
+        "example2-mathieu",
+        "Example 2: the pseudo-Mathieu potential (α = 0)",
+        &["pseudo-mathieu"],
+    ),
+    (
+        "example2-oscillator",
+        "Example 2: the matrix oscillator (α ≠ 0)",
+        &["oscillator-potential", "oscillator-phieq"],
+    ),
+    ("example3", "Example 3: the matrix soliton", &[]),
+    (
+        "chain",
+        "The matrix dressing chain (fbtop) and its invariants",
+        &[],
+    ),
+    ("painleve", "The 2×2 Painlevé reductions", &[]),
+];
+
+fn lib_err(what: &str, e: impl std::fmt::Display) -> UserError {
+    UserError::usage(format!("{what}: {e}"))
+}
+
+fn nums(v: &[f64]) -> Value {
+    Value::Array(v.iter().map(|&x| json_num(x)).collect())
+}
+
+/// Largest |a_i − b_i|; infinite when the lengths differ (a missing or extra edge fails).
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    if a.len() != b.len() {
+        return f64::INFINITY;
+    }
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn floquet(
+    u: &dyn Potential,
+    lo: f64,
+    hi: f64,
+    tol: f64,
+) -> Result<(Monodromy, BandStructure), UserError> {
+    let (mono, _) = Monodromy::converged(u, MagnusOrder::Six, &[lo, hi], tol)
+        .map_err(|e| lib_err("monodromy", e))?;
+    let bs = band_structure(&mono, Some(u), lo, hi, &BandOptions::default())
+        .map_err(|e| lib_err("band structure", e))?;
+    Ok((mono, bs))
+}
+
+fn pseudo_mathieu_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
+    let (lo, hi) = (-4.0, 16.0);
+    for (a, id) in [(1.0, "pm-edges-a1"), (3.0, "pm-edges-a3")] {
+        let u = PseudoMathieu { a };
+        let (_, bs) = floquet(&u, lo, hi, 1e-14)?;
+        let want: Vec<f64> = example2::edges(a)
+            .map_err(|e| lib_err("edges", e))?
+            .into_iter()
+            .map(|(l, _)| l)
+            .filter(|&l| l > lo && l < hi)
+            .collect();
+        let got: Vec<f64> = bs.edges.iter().map(|e| e.lambda).collect();
+        out.push(Claim {
+            id,
+            section: "example2-mathieu",
+            label: "(chareq)",
+            statement: format!(
+                "For the pseudo-Mathieu potential with A = {a}, the band edges in [{lo}, {hi}] \
+                 are the periodic/antiperiodic roots of the characteristic equation."
+            ),
+            expected: nums(&want),
+            computed: nums(&got),
+            error: max_diff(&want, &got),
+            // The Floquet scan converges the monodromy to 1e-14 relative and bisects edges to
+            // ~1e-12; the edge of a band is a square-root point, so 1e-8 leaves a margin of 10.
+            tolerance: 1e-8,
+        });
+    }
+    let a = 2.0;
+    let u = PseudoMathieu { a };
+    let (_, bs) = floquet(&u, lo, hi, 1e-14)?;
+    let mut got: Vec<(f64, EdgeKind)> = bs.closed_gaps.iter().map(|g| (g.lambda, g.kind)).collect();
+    got.sort_by(|x, y| x.0.total_cmp(&y.0));
+    for (k, (want, kind, id, text)) in [
+        (
+            2.0 - 2.0 * 2f64.sqrt(),
+            EdgeKind::Periodic,
+            "pm-closed-gap-1",
+            "2 − 2√2 (periodic)",
+        ),
+        (
+            5.0 - 2.0 * 5f64.sqrt(),
+            EdgeKind::Antiperiodic,
+            "pm-closed-gap-2",
+            "5 − 2√5 (antiperiodic)",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        // the closed gap of this kind nearest to the printed value, from the Floquet scan
+        let c = got
+            .iter()
+            .filter(|g| g.1 == kind)
+            .map(|g| g.0)
+            .min_by(|x, y| (x - want).abs().total_cmp(&(y - want).abs()));
+        let computed = c.unwrap_or(f64::NAN);
+        out.push(Claim {
+            id,
+            section: "example2-mathieu",
+            label: "(chareq)",
+            statement: format!(
+                "At A = 2 gap {} of the pseudo-Mathieu spectrum is closed, at λ = {text}.",
+                k + 1
+            ),
+            expected: json_num(want),
+            computed: json_num(computed),
+            error: (computed - want).abs(),
+            // a closed gap is a double root of Δ² − 4, located by the scan to ~1e-10
+            // (quadratic contact); 1e-8 leaves a margin of 100.
+            tolerance: 1e-8,
+        });
+    }
+    Ok(())
+}
+
+fn top2d_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
+    for (h, case, id) in [
+        (10.0, "A", "top2d-case-a-edges"),
+        (100.0, "B", "top2d-case-b-edges"),
+    ] {
+        let (delta, r) = (0.5, 10.0);
+        let sol = Top2d::from_spectral(1.0, delta, r, h).map_err(|e| lib_err("2-D top", e))?;
+        let bf = BandFormula::new(delta, r, h).map_err(|e| lib_err("band formula", e))?;
+        let pot = sol.potential();
+        let lo = bf.lambda0.unwrap_or(-r) - 1.5;
+        let (_, bs) = floquet(&pot, -3.0 * r, 3.0 * r, 1e-13).and_then(|(m, _)| {
+            band_structure(&m, Some(&pot), lo, r + 1.5, &BandOptions::default())
+                .map(|b| (m, b))
+                .map_err(|e| lib_err("band structure", e))
+        })?;
+        let want: Vec<f64> = bf.edges().iter().map(|e| e.0).collect();
+        let got: Vec<f64> = bs.edges.iter().map(|e| e.lambda).collect();
+        out.push(Claim {
+            id,
+            section: "example1-2d",
+            label: "(Spectop)",
+            statement: format!(
+                "The 2-D top with δ = {delta}, R = {r}, h = {h} (case {case}) has band edges \
+                 {} on the Floquet route of its solution potential.",
+                if case == "A" { "±R" } else { "λ0 and ±R" }
+            ),
+            expected: nums(&want),
+            computed: nums(&got),
+            error: max_diff(&want, &got),
+            // monodromy converged to 1e-13 relative over a period of the top's potential;
+            // edges bisected to ~1e-11 at scale R = 10; 1e-8 leaves a margin of ~100.
+            tolerance: 1e-8,
+        });
+        if let Some(l0) = bf.lambda0 {
+            let res = bs
+                .edges
+                .iter()
+                .filter(|e| e.kind == EdgeKind::Resonance)
+                .map(|e| e.lambda)
+                .next()
+                .unwrap_or(f64::NAN);
+            out.push(Claim {
+                id: "top2d-lambda0-resonance",
+                section: "example1-2d",
+                label: "(Spectop)",
+                statement: format!(
+                    "In case B the extra edge λ0 (root of the discriminant, below −R) is a \
+                     resonance edge (multiplicity changes by 2 with no periodic/antiperiodic \
+                     solution), h = {h}."
+                ),
+                expected: json_num(l0),
+                computed: json_num(res),
+                error: (res - l0).abs(),
+                // as for the edges above; NaN (no resonance edge) fails
+                tolerance: 1e-8,
+            });
+        }
+    }
+
+    // S U S⁻¹ symmetric along the 2-D top (proof of Theorem 3), from a DOP853 run
+    let sol = Top2d::from_spectral(1.0, 0.5, 2.0, 4.0).map_err(|e| lib_err("2-D top", e))?;
+    let top = sol.top().map_err(|e| lib_err("top", e))?;
+    let pot = SolutionPotential::from_top(&top, &sol.top_state(0.0), 20.0)
+        .map_err(|e| lib_err("solution potential", e))?;
+    out.push(Claim {
+        id: "top2d-sus-symmetric",
+        section: "example1-2d",
+        label: "Theorem 3 (proof)",
+        statement: "Along a solution of the 2-D top (δ = 0.5, R = 2, h = 4), S U S⁻¹ with S² = J \
+                    is symmetric (largest relative asymmetry ‖Ũ − Ũᵀ‖/‖Ũ‖ over a period)."
+            .into(),
+        expected: json_num(0.0),
+        computed: json_num(pot.asymmetry),
+        error: pot.asymmetry,
+        // the identity is exact; what is left is round-off of S(Ω² − Ω' + P)S⁻¹ with entries
+        // ~R: 1e-12, the bound of tests/spectral_top.rs
+        tolerance: 1e-12,
+    });
+    Ok(())
+}
+
+fn theorem3_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
+    for (delta, r, h, id) in [
+        (0.5, 2.0, 0.0, "thm3-top-1"),
+        (0.5, 2.0, 8.0, "thm3-top-2"),
+        (3.0, 1.0, 6.0, "thm3-top-3"),
+    ] {
+        let sol = Top2d::from_spectral(1.0, delta, r, h).map_err(|e| lib_err("2-D top", e))?;
+        let pot = sol.potential();
+        let (mono, bs) = floquet(&pot, -3.0 * r, 3.0 * r, 1e-13)?;
+        let top = sol.top().map_err(|e| lib_err("top", e))?;
+        let alg = AlgebraicSpectrum::from_top(&top, &sol.top_state(0.0))
+            .map_err(|e| lib_err("algebraic spectrum", e))?;
+        let (lo, hi) = (-3.0 * r, 3.0 * r);
+        let n = 41;
+        let mut fl = Vec::new();
+        let mut al = Vec::new();
+        for k in 0..n {
+            let lam = lo + (hi - lo) * (k as f64 + 0.5) / n as f64;
+            // skip points within 1e-3 of a Floquet edge: the multiplicity is not defined there
+            if bs.edges.iter().any(|e| (e.lambda - lam).abs() < 1e-3) {
+                continue;
+            }
+            let m = mono.analyse(lam).map_err(|e| lib_err("Floquet", e))?;
+            fl.push(m.multiplicity as f64);
+            al.push(alg.multiplicity(lam) as f64);
+        }
+        let disagree = fl.iter().zip(&al).filter(|(a, b)| a != b).count();
+        out.push(Claim {
+            id,
+            section: "theorem3",
+            label: "Theorem 3",
+            statement: format!(
+                "For the 2-D top δ = {delta}, R = {r}, h = {h}, the multiplicity of the Floquet \
+                 spectrum equals the number of real branches of the spectral curve at {} \
+                 sample λ in [{lo}, {hi}].",
+                fl.len()
+            ),
+            expected: nums(&fl),
+            computed: nums(&al),
+            error: disagree as f64,
+            // integer counts must agree exactly
+            tolerance: 0.0,
+        });
+    }
+    Ok(())
+}
+
+fn top3d_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
+    const IDS: [&str; 4] = [
+        "top3d-mult6-set1",
+        "top3d-mult6-set2",
+        "top3d-mult6-set3",
+        "top3d-mult6-set4",
+    ];
+    for (n, id) in (1..=4).zip(IDS) {
+        let (top, s) = top3d(n).map_err(|e| lib_err("3-D top", e))?;
+        let alg =
+            AlgebraicSpectrum::from_top(&top, &s).map_err(|e| lib_err("algebraic spectrum", e))?;
+        let l1 = alg
+            .eigenvalues_of_p()
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let sc = 1.0 + l1.abs();
+        let got: Vec<f64> = [1e-3, 0.1, 1.0, 10.0, 1e3]
+            .iter()
+            .map(|d| alg.multiplicity(l1 + d * sc) as f64)
+            .collect();
+        let want = vec![6.0; got.len()];
+        out.push(Claim {
+            id,
+            section: "example1-3d",
+            label: "(spectop)",
+            statement: format!(
+                "For 3-D set {n}, every λ above max spec P = {l1:.6} has spectral multiplicity \
+                 2d = 6 (algebraic route)."
+            ),
+            expected: nums(&want),
+            computed: nums(&got),
+            error: max_diff(&want, &got),
+            // integer counts must agree exactly
+            tolerance: 0.0,
+        });
+    }
+    // invariants of the 3-D top along DOP853
+    let (mut top, s) = top3d(1).map_err(|e| lib_err("3-D top", e))?;
+    let rtol = 1e-12;
+    let mut ode = Dop853::new(Dop853Options {
+        rtol,
+        atol: rtol * 1e-2,
+        ..Dop853Options::default()
+    });
+    let y0 = top.pack(&s);
+    let y1 = ode
+        .solve(&mut top, 0.0, &y0, 1.0, &mut [], |_| Control::Continue)
+        .map_err(|e| lib_err("DOP853", e))?
+        .y;
+    let s1 = top.unpack(&y1);
+    let i0 = top_invariants(&top, &s, true);
+    let i1 = top_invariants(&top, &s1, true);
+    let drift = i0
+        .iter()
+        .zip(&i1)
+        .map(|(a, b)| {
+            (b.value - a.value).norm() / a.value.norm().max(a.scale).max(f64::MIN_POSITIVE)
+        })
+        .fold(0.0, f64::max);
+    out.push(Claim {
+        id: "top3d-invariants",
+        section: "example1-3d",
+        label: "(Bog2)",
+        statement: format!(
+            "The {} invariants of the 3-D top (set 1: H and the coefficients of its spectral \
+             curve) stay constant along a DOP853 solution over t ∈ [0, 1] (largest relative drift).",
+            i0.len()
+        ),
+        expected: json_num(0.0),
+        computed: json_num(drift),
+        error: drift,
+        // global DOP853 error ≈ rtol × steps (≲ 30) × condition (≲ 3): 1e2 · rtol, as in
+        // tests/invariants.rs
+        tolerance: 1e2 * rtol,
+    });
+    Ok(())
+}
+
+fn oscillator_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
+    let al = 1.0;
+    let s =
+        OscillatorChain::from_gamma(al, 0.5, 0.05, 0.0).map_err(|e| lib_err("oscillator", e))?;
+    let levels = oscillator_levels(&s.exotic_oscillator(), 12).map_err(|e| lib_err("levels", e))?;
+    let first: Vec<_> = levels.iter().take(6).collect();
+    let got: Vec<f64> = first.iter().map(|l| l.lambda).collect();
+    let want = disc_levels(al, 6);
+    out.push(Claim {
+        id: "osc-levels",
+        section: "example2-oscillator",
+        label: "(pot2)",
+        statement: "The first six levels of the matrix oscillator (pot2) with α = 1, k = 0.5, \
+                    γ = 0.05 are λ = 2nα (Hermite–Galerkin levels)."
+            .into(),
+        expected: nums(&want),
+        computed: nums(&got),
+        error: max_diff(&want, &got),
+        // the Galerkin levels converge exponentially in the basis size; the library's own
+        // convergence target is 1e-10 relative, so 1e-9 at λ ≤ 12
+        tolerance: 1e-9,
+    });
+    let gm: Vec<f64> = first.iter().map(|l| l.multiplicity as f64).collect();
+    let wm = vec![2.0; 6];
+    out.push(Claim {
+        id: "osc-double",
+        section: "example2-oscillator",
+        label: "(pot2)",
+        statement: "Each of these six levels is double.".into(),
+        expected: nums(&wm),
+        computed: nums(&gm),
+        error: max_diff(&wm, &gm),
+        // integer counts must agree exactly
+        tolerance: 0.0,
+    });
+    Ok(())
+}
+
+fn soliton_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
+    let s = Soliton::new(0.5).map_err(|e| lib_err("soliton", e))?;
+    let mut worst = 0.0f64;
+    for lambda in [
+        Complex64::new(-0.8, 0.0),
+        Complex64::new(0.3, 0.4),
+        Complex64::new(5.0, 0.0),
+    ] {
+        let nu0 = s.nu(lambda, SolitonBranch::First);
+        for nu in [nu0, -nu0] {
+            for i in 0..41 {
+                let x = -6.0 + 0.3 * i as f64 + 0.011;
+                let r = s
+                    .psi_residual(x, lambda, nu, SolitonBranch::First)
+                    .map_err(|e| lib_err("soliton ψ", e))?;
+                worst = worst.max(r);
+            }
+        }
+    }
+    out.push(Claim {
+        id: "soliton-psi",
+        section: "example3",
+        label: "(vxx)",
+        statement: "The printed ψ of the matrix soliton (γ = 0.5, first branch) solves \
+                    −ψ'' + Uψ = λψ (largest relative residual over x ∈ [−6, 6], three λ, ±ν)."
+            .into(),
+        expected: json_num(0.0),
+        computed: json_num(worst),
+        error: worst,
+        // exact derivatives in double precision: residual is rounding, ≲ 1e-14 relative;
+        // 1e-12 is the bound of tests/exact_example3.rs
+        tolerance: 1e-12,
+    });
+    Ok(())
+}
+
+fn cm(e: &[[f64; 3]]) -> CMat {
+    let d = e.len();
+    CMat::from_fn(d, d, |i, j| Complex64::new(e[i][j], 0.0))
+}
+
+/// States at every accepted DOP853 step end (and the start) of a 2×2 chain.
+fn chain_run(chain: &mut Chain, s0: &ChainState, x1: f64) -> Result<Vec<ChainState>, UserError> {
+    let d = s0.f.nrows();
+    let mut out = vec![s0.clone()];
+    Dop853::new(Dop853Options {
+        rtol: 1e-13,
+        atol: 1e-14,
+        ..Dop853Options::default()
+    })
+    .solve(chain, 0.0, &s0.pack(), x1, &mut [], |st| {
+        out.push(ChainState::unpack(d, st.y_new()));
+        Control::Continue
+    })
+    .map_err(|e| lib_err("DOP853", e))?;
+    Ok(out)
+}
+
+/// The genus of the spectral curve (specC) det(𝓛(μ) + λI) = 0 of a generic chain, by
+/// Riemann–Hurwitz for its 2d-sheeted projection to the λ-plane: g = 1 − 2d + (B_fin + B_∞)/2.
+/// B_fin, the number of finite branch points, is the number of zeros of the discriminant
+/// D(λ) = Π_{i<j} (μ_i(λ) − μ_j(λ))², counted by the argument principle on a circle enclosing
+/// them (its winding number); B_∞ = d, since for λ → ∞ the roots pair as μ ≈ ±i√λ / c_k
+/// (c_k the distinct eigenvalues of C), each pair ramified once at infinity. For generic data
+/// the zeros of D are simple branch points, so the count gives the genus exactly.
+fn genus_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
+    use dressing::lax::LaxMatrix;
+    // (d, C, F, B), rows padded to three entries
+    type Case = (usize, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>);
+    let data: [Case; 2] = [
+        (
+            2,
+            vec![[1.6, 0.1, 0.0], [0.03, 1.2, 0.0]],
+            vec![[0.3, -0.2, 0.0], [0.25, -0.1, 0.0]],
+            vec![[0.1, 0.3, 0.0], [-0.25, 0.2, 0.0]],
+        ),
+        (
+            3,
+            vec![[1.6, 0.1, -0.05], [0.03, 1.45, 0.12], [-0.08, 0.07, 1.22]],
+            vec![[0.3, -0.2, 0.1], [0.25, -0.1, 0.35], [-0.15, 0.2, 0.05]],
+            vec![[0.1, 0.3, -0.2], [-0.25, 0.2, 0.15], [0.05, -0.3, -0.1]],
+        ),
+    ];
+    for (d, c, f, b) in data {
+        let m = |e: &[[f64; 3]]| CMat::from_fn(d, d, |i, j| Complex64::new(e[i][j], 0.0));
+        let lax = LaxMatrix::new(&m(&c), &m(&f), &m(&b));
+        let c2inv = lax
+            .c2
+            .clone()
+            .try_inverse()
+            .ok_or_else(|| lib_err("genus", "C² is singular"))?;
+        let n = 2 * d;
+        // roots μ of det(μ²C² + μc₁ + c₀ + λ) from the linearisation (v, μv)
+        let disc = |lambda: Complex64| -> Result<Complex64, UserError> {
+            let mut k = CMat::zeros(n, n);
+            let mut c0 = lax.c0.clone();
+            for i in 0..d {
+                c0[(i, i)] += lambda;
+            }
+            let lower = -(&c2inv * &c0);
+            let right = -(&c2inv * &lax.c1);
+            for i in 0..d {
+                k[(i, d + i)] = Complex64::new(1.0, 0.0);
+                for j in 0..d {
+                    k[(d + i, j)] = lower[(i, j)];
+                    k[(d + i, d + j)] = right[(i, j)];
+                }
+            }
+            let mu = dressing::linalg::eigenvalues(&k).map_err(|e| lib_err("genus", e))?;
+            let mut p = Complex64::new(1.0, 0.0);
+            for i in 0..n {
+                for j in i + 1..n {
+                    p *= (mu[i] - mu[j]) * (mu[i] - mu[j]);
+                }
+            }
+            Ok(p)
+        };
+        // a circle far outside the branch points (their size is set by ‖B‖ and ‖CF + FC‖²/‖C²‖)
+        let radius = 50.0 * (1.0 + lax.c0.norm() + lax.c1.norm().powi(2) / lax.c2.norm());
+        let steps = 20_000;
+        let mut winding = 0.0;
+        let mut prev = disc(Complex64::new(radius, 0.0))?;
+        for k in 1..=steps {
+            let th = 2.0 * std::f64::consts::PI * k as f64 / steps as f64;
+            let cur = disc(Complex64::from_polar(radius, th))?;
+            winding += (cur / prev).arg();
+            prev = cur;
+        }
+        let b_fin = (winding / (2.0 * std::f64::consts::PI)).round();
+        let genus = 1.0 - n as f64 + (b_fin + d as f64) / 2.0;
+        let expected = ((d - 1) * (d - 1)) as f64;
+        out.push(Claim {
+            id: if d == 2 { "genus-d2" } else { "genus-d3" },
+            section: "chain",
+            label: "(specC)",
+            statement: format!(
+                "The spectral curve (specC) of a generic {d}×{d} chain has genus (d − 1)² = {expected}: \
+                 its discriminant in μ has {b_fin} zeros in the λ-plane (argument principle on \
+                 |λ| = {radius:.0}), plus {d} branch points at infinity, on 2d = {n} sheets \
+                 (Riemann–Hurwitz)."
+            ),
+            expected: json_num(expected),
+            computed: json_num(genus),
+            error: (genus - expected).abs(),
+            // an integer count: exact agreement required
+            tolerance: 0.0,
+        });
+    }
+    Ok(())
+}
+
+fn chain_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
+    // a fixed generic 3×3 chain (fbtop), α = 0: C = 1.5 I + small, F, B of size ~0.4
+    let c3 = cm(&[[1.6, 0.1, -0.05], [0.03, 1.45, 0.12], [-0.08, 0.07, 1.52]]);
+    let s = ChainState {
+        f: cm(&[[0.3, -0.2, 0.1], [0.25, -0.1, 0.35], [-0.15, 0.2, 0.05]]),
+        b: cm(&[[0.1, 0.3, -0.2], [-0.25, 0.2, 0.15], [0.05, -0.3, -0.1]]),
+    };
+    let alpha = Complex64::new(0.0, 0.0);
+    let mut ch = Chain::new(c3.clone(), alpha).map_err(|e| lib_err("chain", e))?;
+    let rtol = 1e-12;
+    let y1 = Dop853::new(Dop853Options {
+        rtol,
+        atol: rtol * 1e-2,
+        ..Dop853Options::default()
+    })
+    .solve(&mut ch, 0.0, &s.pack(), 1.0, &mut [], |_| Control::Continue)
+    .map_err(|e| lib_err("DOP853", e))?
+    .y;
+    let i0 = chain_invariants(&c3, alpha, 0.0, &s, true);
+    let i1 = chain_invariants(&c3, alpha, 1.0, &ChainState::unpack(3, &y1), true);
+    let drift = i0
+        .iter()
+        .zip(&i1)
+        .map(|(a, b)| {
+            (b.value - a.value).norm() / a.value.norm().max(a.scale).max(f64::MIN_POSITIVE)
+        })
+        .fold(0.0, f64::max);
+    out.push(Claim {
+        id: "chain3-invariants",
+        section: "chain",
+        label: "(fbtop)",
+        statement: format!(
+            "The {} invariants of a generic 3×3 dressing chain with α = 0 (tr CᵏF and the \
+             coefficients of det(𝓛 + λ)) stay constant along DOP853 over x ∈ [0, 1].",
+            i0.len()
+        ),
+        expected: json_num(0.0),
+        computed: json_num(drift),
+        error: drift,
+        // global DOP853 error ≈ rtol × steps (≲ 30) × condition (≲ 3): 1e2 · rtol, as in
+        // tests/invariants.rs
+        tolerance: 1e2 * rtol,
+    });
+
+    // the Painlevé reductions: first integrals along DOP853 (rtol 1e-13), x ∈ [0, 1.5]
+    let r = |x: f64| Complex64::new(x, 0.0);
+    let m2 = |e: [[f64; 2]; 2]| CMat::from_fn(2, 2, |i, j| r(e[i][j]));
+    let case = CaseA::new(r(0.5), r(1.0)).map_err(|e| lib_err("Painlevé (a)", e))?;
+    let sa = ChainState {
+        f: m2([[0.3, 0.8], [0.5, -0.2]]),
+        b: m2([[0.1, 0.4], [-0.3, -0.1]]),
+    };
+    let mut chain = case.chain().map_err(|e| lib_err("Painlevé (a)", e))?;
+    let i0 = case
+        .integrals(&sa)
+        .map_err(|e| lib_err("Painlevé (a)", e))?;
+    let mut dint = 0.0f64;
+    for st in chain_run(&mut chain, &sa, 1.5)? {
+        let i = case
+            .integrals(&st)
+            .map_err(|e| lib_err("Painlevé (a)", e))?;
+        let scale = 1.0 + i0.c3.norm() + i0.c4.norm();
+        dint = dint
+            .max((i.c2 - i0.c2).norm() / scale)
+            .max((i.c3 - i0.c3).norm() / scale)
+            .max((i.c4 - i0.c4).norm() / scale);
+    }
+    out.push(Claim {
+        id: "painleve-a-integrals",
+        section: "painleve",
+        label: "(sys1)",
+        statement: "The first integrals c2, c3, c4 of the reduction (a) (to P4), γ = 0.5, α = 1, \
+                    are constant along the chain (largest change relative to their size)."
+            .into(),
+        expected: json_num(0.0),
+        computed: json_num(dint),
+        error: dint,
+        // rtol 1e-13 over ≲ 100 steps, integrals of size ~1: 1e-11, as in tests/painleve.rs
+        tolerance: 1e-11,
+    });
+    let case = CaseB::new(r(1.0)).map_err(|e| lib_err("Painlevé (b)", e))?;
+    let sb = ChainState {
+        f: m2([[0.4, 0.6], [0.7, 0.1]]),
+        b: m2([[0.2, 0.5], [0.9, -0.2]]),
+    };
+    let mut chain = case.chain().map_err(|e| lib_err("Painlevé (b)", e))?;
+    let i0 = case
+        .integrals(&sb)
+        .map_err(|e| lib_err("Painlevé (b)", e))?;
+    let mut dint = 0.0f64;
+    for st in chain_run(&mut chain, &sb, 1.5)? {
+        let i = case
+            .integrals(&st)
+            .map_err(|e| lib_err("Painlevé (b)", e))?;
+        let scale = 1.0 + i0.c3.norm() + i0.c4.norm() + i0.c5.norm();
+        dint = dint
+            .max((i.c3 - i0.c3).norm() / scale)
+            .max((i.c4 - i0.c4).norm() / scale)
+            .max((i.c5 - i0.c5).norm() / scale);
+    }
+    out.push(Claim {
+        id: "painleve-b-integrals",
+        section: "painleve",
+        label: "(sys2)",
+        statement: "The first integrals c3, c4, c5 of the reduction (b) (to P34), α = 1, are \
+                    constant along the chain (largest change relative to their size)."
+            .into(),
+        expected: json_num(0.0),
+        computed: json_num(dint),
+        error: dint,
+        // as for (a)
+        tolerance: 1e-11,
+    });
+    Ok(())
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// Inline markup of the errata: **bold**, *italic*, `code`.
+fn inline(s: &str) -> String {
+    let e = esc(s);
+    let mut out = String::new();
+    let mut rest = e.as_str();
+    let (mut b, mut i, mut c) = (false, false, false);
+    while let Some(ch) = rest.chars().next() {
+        if rest.starts_with("**") && !c {
+            out += if b { "</b>" } else { "<b>" };
+            b = !b;
+            rest = &rest[2..];
+        } else if ch == '`' {
+            out += if c { "</code>" } else { "<code>" };
+            c = !c;
+            rest = &rest[1..];
+        } else if ch == '*' && !c {
+            out += if i { "</i>" } else { "<i>" };
+            i = !i;
+            rest = &rest[1..];
+        } else {
+            out.push(ch);
+            rest = &rest[ch.len_utf8()..];
+        }
+    }
+    for (open, tag) in [(c, "</code>"), (i, "</i>"), (b, "</b>")] {
+        if open {
+            out += tag;
+        }
+    }
+    out
+}
+
+/// The errata as simple HTML: headings, paragraphs, list items.
+fn errata_html() -> String {
+    let mut html = String::new();
+    let mut para: Vec<&str> = Vec::new();
+    let mut in_list = false;
+    let flush = |html: &mut String, para: &mut Vec<&str>, in_list: bool| {
+        if !para.is_empty() {
+            let text = inline(&para.join(" "));
+            *html += &if in_list {
+                format!("<li>{text}</li>\n")
+            } else {
+                format!("<p>{text}</p>\n")
+            };
+            para.clear();
+        }
+    };
+    for line in ERRATA.lines() {
+        let t = line.trim();
+        if t.is_empty() {
+            flush(&mut html, &mut para, in_list);
+            if in_list {
+                html += "</ul>\n";
+                in_list = false;
+            }
+        } else if let Some(h) = t.strip_prefix('#') {
+            flush(&mut html, &mut para, in_list);
+            if in_list {
+                html += "</ul>\n";
+                in_list = false;
+            }
+            let level = 2 + h.chars().take_while(|&c| c == '#').count().min(3);
+            html += &format!(
+                "<h{level}>{}</h{level}>\n",
+                inline(h.trim_start_matches('#').trim())
+            );
+        } else if let Some(item) = t.strip_prefix("- ") {
+            flush(&mut html, &mut para, in_list);
+            if !in_list {
+                html += "<ul>\n";
+                in_list = true;
+            }
+            para.push(item);
+        } else {
+            para.push(t);
+        }
+    }
+    flush(&mut html, &mut para, in_list);
+    if in_list {
+        html += "</ul>\n";
+    }
+    html
+}
+
+fn cell(v: &Value) -> String {
+    esc(&v.to_string())
+}
+
+/// One group of claims: appends its claims.
+type Step = fn(&mut Vec<Claim>) -> Result<(), UserError>;
+
+/// `dressing reproduce --out DIR`.
+pub fn reproduce(args: &ReproduceArgs) -> Result<String, UserError> {
+    let bar = Bar::new("reproduce");
+    let steps: [Step; 8] = [
+        pseudo_mathieu_claims,
+        top2d_claims,
+        theorem3_claims,
+        top3d_claims,
+        oscillator_claims,
+        soliton_claims,
+        chain_claims,
+        genus_claims,
+    ];
+    let total = steps.len() + 1;
+    let mut claims = Vec::new();
+    for (k, f) in steps.iter().enumerate() {
+        bar.set(k, total);
+        f(&mut claims)?;
+    }
+    bar.set(steps.len(), total);
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| UserError::file(&args.out, format!("cannot create the output folder: {e}")))?;
+    figures::figures(&FiguresArgs {
+        out: args.out.clone(),
+    })?;
+    bar.set(total, total);
+    bar.finish();
+
+    let passed = claims.iter().filter(|c| c.pass()).count();
+    let list: Vec<Value> = claims
+        .iter()
+        .map(|c| {
+            json!({
+                "id": c.id, "section": c.section, "statement": c.statement,
+                "equation": c.label,
+                "expected": c.expected, "computed": c.computed,
+                "error": json_num(c.error), "tolerance": json_num(c.tolerance), "pass": c.pass(),
+            })
+        })
+        .collect();
+    let text = serde_json::to_string_pretty(&json!({ "claims": list })).expect("plain JSON") + "\n";
+    write_atomic(&args.out.join("claims.json"), text.as_bytes())?;
+
+    let summary = format!("{passed} of {} claims reproduced", claims.len());
+    let mut html = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>dressing: reproduction of Adler &amp; Veselov</title>\n<style>\n\
+         body{font-family:sans-serif;max-width:60em;margin:auto;padding:1em;line-height:1.4}\n\
+         table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #bbb;padding:2px 6px;\
+         vertical-align:top}td.n{font-family:monospace;max-width:25em;overflow-wrap:anywhere}\n\
+         .pass{color:#1a7a3a}.fail{color:#c01e1e;font-weight:bold}figure{margin:1em 0}\n\
+         figure svg{max-width:100%;height:auto}\n</style>\n</head>\n<body>\n\
+         <h1>Spinning top in quadratic potential and matrix dressing chain: reproduction</h1>\n",
+    );
+    html += &format!("<p class=\"summary\"><b>{summary}</b>.</p>\n");
+    html += "<section id=\"errata\">\n";
+    html += &errata_html();
+    html += "</section>\n";
+    for (key, title, figs) in SECTIONS {
+        html += &format!("<section id=\"{key}\">\n<h2>{}</h2>\n", esc(title));
+        let mine: Vec<&Claim> = claims.iter().filter(|c| c.section == key).collect();
+        html += "<ul>\n";
+        for c in &mine {
+            html += &format!(
+                "<li><b>{}</b> {} <i>{}</i></li>\n",
+                esc(c.id),
+                esc(&c.statement),
+                esc(c.label)
+            );
+        }
+        html += "</ul>\n";
+        for name in figs {
+            let p = args.out.join("figures").join(format!("{name}.svg"));
+            let svg = std::fs::read_to_string(&p)
+                .map_err(|e| UserError::file(&p, format!("cannot read the figure: {e}")))?;
+            let body = svg.find("<svg").map_or(svg.as_str(), |i| &svg[i..]);
+            html += &format!("<figure>\n{body}\n<figcaption>{name}</figcaption>\n</figure>\n");
+        }
+        html += "<table>\n<tr><th>claim</th><th>expected</th><th>computed</th><th>error</th>\
+                 <th>tolerance</th><th>pass</th></tr>\n";
+        for c in &mine {
+            let (cls, word) = if c.pass() {
+                ("pass", "yes")
+            } else {
+                ("fail", "NO")
+            };
+            html += &format!(
+                "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{:.2e}</td>\
+                 <td class=\"n\">{:.0e}</td><td class=\"{cls}\">{word}</td></tr>\n",
+                esc(c.id),
+                cell(&c.expected),
+                cell(&c.computed),
+                c.error,
+                c.tolerance
+            );
+        }
+        html += "</table>\n</section>\n";
+    }
+    html += "</body>\n</html>\n";
+    write_atomic(&args.out.join("index.html"), html.as_bytes())?;
+    Ok(format!(
+        "{summary}; wrote {0}/claims.json, {0}/index.html, {0}/figures/, {0}/data/\n",
+        args.out.display()
+    ))
+}
