@@ -505,13 +505,8 @@ fn chain_run(chain: &mut Chain, s0: &ChainState, x1: f64) -> Result<Vec<ChainSta
     Ok(out)
 }
 
-/// The genus of the spectral curve (specC) det(𝓛(μ) + λI) = 0 of a generic chain, by
-/// Riemann–Hurwitz for its 2d-sheeted projection to the λ-plane: g = 1 − 2d + (B_fin + B_∞)/2.
-/// B_fin, the number of finite branch points, is the number of zeros of the discriminant
-/// D(λ) = Π_{i<j} (μ_i(λ) − μ_j(λ))², counted by the argument principle on a circle enclosing
-/// them (its winding number); B_∞ = d, since for λ → ∞ the roots pair as μ ≈ ±i√λ / c_k
-/// (c_k the distinct eigenvalues of C), each pair ramified once at infinity. For generic data
-/// the zeros of D are simple branch points, so the count gives the genus exactly.
+/// The genus of the spectral curve (specC) of a generic chain, by Riemann–Hurwitz with the
+/// finite branch points counted by the argument principle ([`dressing::lax::curve_genus`]).
 fn genus_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
     use dressing::lax::LaxMatrix;
     // (d, C, F, B), rows padded to three entries
@@ -533,50 +528,9 @@ fn genus_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
     for (d, c, f, b) in data {
         let m = |e: &[[f64; 3]]| CMat::from_fn(d, d, |i, j| Complex64::new(e[i][j], 0.0));
         let lax = LaxMatrix::new(&m(&c), &m(&f), &m(&b));
-        let c2inv = lax
-            .c2
-            .clone()
-            .try_inverse()
-            .ok_or_else(|| lib_err("genus", "C² is singular"))?;
+        let (genus, b_fin) =
+            dressing::lax::curve_genus(&lax, 20_000).map_err(|e| lib_err("genus", e))?;
         let n = 2 * d;
-        // roots μ of det(μ²C² + μc₁ + c₀ + λ) from the linearisation (v, μv)
-        let disc = |lambda: Complex64| -> Result<Complex64, UserError> {
-            let mut k = CMat::zeros(n, n);
-            let mut c0 = lax.c0.clone();
-            for i in 0..d {
-                c0[(i, i)] += lambda;
-            }
-            let lower = -(&c2inv * &c0);
-            let right = -(&c2inv * &lax.c1);
-            for i in 0..d {
-                k[(i, d + i)] = Complex64::new(1.0, 0.0);
-                for j in 0..d {
-                    k[(d + i, j)] = lower[(i, j)];
-                    k[(d + i, d + j)] = right[(i, j)];
-                }
-            }
-            let mu = dressing::linalg::eigenvalues(&k).map_err(|e| lib_err("genus", e))?;
-            let mut p = Complex64::new(1.0, 0.0);
-            for i in 0..n {
-                for j in i + 1..n {
-                    p *= (mu[i] - mu[j]) * (mu[i] - mu[j]);
-                }
-            }
-            Ok(p)
-        };
-        // a circle far outside the branch points (their size is set by ‖B‖ and ‖CF + FC‖²/‖C²‖)
-        let radius = 50.0 * (1.0 + lax.c0.norm() + lax.c1.norm().powi(2) / lax.c2.norm());
-        let steps = 20_000;
-        let mut winding = 0.0;
-        let mut prev = disc(Complex64::new(radius, 0.0))?;
-        for k in 1..=steps {
-            let th = 2.0 * std::f64::consts::PI * k as f64 / steps as f64;
-            let cur = disc(Complex64::from_polar(radius, th))?;
-            winding += (cur / prev).arg();
-            prev = cur;
-        }
-        let b_fin = (winding / (2.0 * std::f64::consts::PI)).round();
-        let genus = 1.0 - n as f64 + (b_fin + d as f64) / 2.0;
         let expected = ((d - 1) * (d - 1)) as f64;
         out.push(Claim {
             id: if d == 2 { "genus-d2" } else { "genus-d3" },
@@ -585,7 +539,7 @@ fn genus_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
             statement: format!(
                 "The spectral curve (specC) of a generic {d}×{d} chain has genus (d − 1)² = {expected}: \
                  its discriminant in μ has {b_fin} zeros in the λ-plane (argument principle on \
-                 |λ| = {radius:.0}), plus {d} branch points at infinity, on 2d = {n} sheets \
+                 a large circle), plus {d} branch points at infinity, on 2d = {n} sheets \
                  (Riemann–Hurwitz)."
             ),
             expected: json_num(expected),

@@ -347,3 +347,73 @@ pub fn satellite_invariants(
     out.extend(top_invariants(&top, &ts, with_curve));
     out
 }
+
+/// The genus of the spectral curve (specC) `det(𝓛(μ) + λI) = 0` with its finite branch points,
+/// by Riemann–Hurwitz for the 2d-sheeted projection to the λ-plane:
+/// `g = 1 − 2d + (B_fin + B_∞)/2`.
+///
+/// `B_fin` is the number of zeros of the discriminant `D(λ) = Π_{i<j} (μ_i(λ) − μ_j(λ))²` of
+/// the roots μ, counted by the argument principle (the winding number of D on a circle far
+/// outside them, sampled at `steps` points); the roots come from the linearisation of the
+/// quadratic eigenproblem (C invertible). `B_∞ = d`: for λ → ∞ the roots pair as
+/// μ ≈ ±i√λ/c_k, each pair ramified once at infinity (for distinct eigenvalues c_k of C).
+/// For generic data the zeros of D are simple branch points and the count gives the genus,
+/// which the paper states is (d − 1)² (after (specC)). Returns `(genus, B_fin)`.
+pub fn curve_genus(
+    l: &LaxMatrix,
+    steps: usize,
+) -> Result<(f64, usize), crate::linalg::LinalgError> {
+    let d = l.dim();
+    let n = 2 * d;
+    let c2inv =
+        l.c2.clone()
+            .try_inverse()
+            .ok_or(crate::linalg::LinalgError::Degenerate {
+                i: 1,
+                j: 1,
+                ci: Complex64::new(0.0, 0.0),
+                cj: Complex64::new(0.0, 0.0),
+                tol: 0.0,
+            })?;
+    let right = -(&c2inv * &l.c1);
+    let disc = |lambda: Complex64| -> Result<Complex64, crate::linalg::LinalgError> {
+        let mut c0 = l.c0.clone();
+        for i in 0..d {
+            c0[(i, i)] += lambda;
+        }
+        let lower = -(&c2inv * &c0);
+        let mut k = CMat::zeros(n, n);
+        for i in 0..d {
+            k[(i, d + i)] = Complex64::new(1.0, 0.0);
+            for j in 0..d {
+                k[(d + i, j)] = lower[(i, j)];
+                k[(d + i, d + j)] = right[(i, j)];
+            }
+        }
+        let mu = crate::linalg::eigenvalues(&k)?;
+        let mut p = Complex64::new(1.0, 0.0);
+        for i in 0..n {
+            for j in i + 1..n {
+                p *= (mu[i] - mu[j]) * (mu[i] - mu[j]);
+            }
+        }
+        Ok(p)
+    };
+    // a circle far outside the branch points: their size is set by ‖B‖ and ‖CF + FC‖²/‖C²‖,
+    // and grows with d (a factor 50 d² covers every case tried up to d = 4; a larger circle
+    // only needs the phase of D, which winds ~2d² times, to be resolved by the samples)
+    let radius =
+        50.0 * (1.0 + l.c0.norm() + l.c1.norm().powi(2) / l.c2.norm()) * (d as f64).powi(2);
+    let steps = steps.max(1000);
+    let mut winding = 0.0;
+    let mut prev = disc(Complex64::new(radius, 0.0))?;
+    for k in 1..=steps {
+        let th = 2.0 * PI * k as f64 / steps as f64;
+        let cur = disc(Complex64::from_polar(radius, th))?;
+        winding += (cur / prev).arg();
+        prev = cur;
+    }
+    let b_fin = (winding / (2.0 * PI)).round().max(0.0) as usize;
+    let genus = 1.0 - n as f64 + (b_fin + d) as f64 / 2.0;
+    Ok((genus, b_fin))
+}

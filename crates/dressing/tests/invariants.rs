@@ -251,3 +251,26 @@ fn curve_of_the_2d_top_matches_the_paper() {
         );
     }
 }
+
+/// The genus of (specC) is (d − 1)² for generic data (the text after (specC)): d = 1, 2, 3, 4,
+/// by Riemann–Hurwitz with the branch points counted by the argument principle.
+#[test]
+fn spectral_curve_has_genus_d_minus_one_squared() {
+    let mut rng = Rng64::seed_from_u64(77);
+    for d in 1usize..=4 {
+        let cm = CMat::identity(d, d) * c(1.5, 0.0) + random_cmat(&mut rng, d, 0.5 / d as f64);
+        let lm = LaxMatrix::new(
+            &cm,
+            &random_cmat(&mut rng, d, 0.4),
+            &random_cmat(&mut rng, d, 0.4),
+        );
+        let (g, b) = dressing::lax::curve_genus(&lm, 20_000).unwrap();
+        // an integer count: exact
+        assert_eq!(
+            g,
+            ((d - 1) * (d - 1)) as f64,
+            "d = {d}: {b} finite branch points"
+        );
+        assert_eq!(b, 2 * d * d - d);
+    }
+}
