@@ -195,74 +195,8 @@ fn grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Real roots of `Σ c_b t^b` (ascending coefficients, all roots known to be real), ascending:
-/// eigenvalues of the companion matrix, polished by Newton's method.
-fn real_roots(c: &[f64]) -> Vec<f64> {
-    let mut c = c.to_vec();
-    while c.len() > 1 && c[c.len() - 1] == 0.0 {
-        c.pop();
-    }
-    let d = c.len() - 1;
-    if d == 0 {
-        return Vec::new();
-    }
-    let lead = c[d];
-    let comp = nalgebra::DMatrix::<f64>::from_fn(d, d, |i, j| {
-        if i == 0 {
-            -c[d - 1 - j] / lead
-        } else if i == j + 1 {
-            1.0
-        } else {
-            0.0
-        }
-    });
-    let eval = |t: f64| -> (f64, f64) {
-        let mut p = 0.0;
-        let mut dp = 0.0;
-        for &a in c.iter().rev() {
-            dp = dp * t + p;
-            p = p * t + a;
-        }
-        (p, dp)
-    };
-    let mut roots: Vec<f64> = comp
-        .complex_eigenvalues()
-        .iter()
-        .map(|z| {
-            let mut t = z.re;
-            for _ in 0..3 {
-                let (p, dp) = eval(t);
-                if dp == 0.0 || !dp.is_finite() {
-                    break;
-                }
-                let nt = t - p / dp;
-                if !nt.is_finite() {
-                    break;
-                }
-                t = nt;
-            }
-            t
-        })
-        .collect();
-    roots.sort_by(f64::total_cmp);
-    roots
-}
-
 fn lib_err(what: &str, e: impl std::fmt::Display) -> UserError {
     UserError::usage(format!("cannot compute the figure {what}: {e}"))
-}
-
-/// The λ-coefficients (ascending) of `r(y²; λ)` from the bivariate coefficients of r.
-fn lambda_poly(spec: &AlgebraicSpectrum, y: f64) -> Vec<f64> {
-    let d = spec.dim();
-    let z = y * y;
-    (0..=d)
-        .map(|b| {
-            (0..=d - b)
-                .rev()
-                .fold(0.0, |acc, k| acc * z + spec.r_coefficient(k, b))
-        })
-        .collect()
 }
 
 fn band_color(m: usize, max: usize) -> RGBColor {
@@ -594,7 +528,7 @@ fn top3d_curves() -> Result<Figure, UserError> {
         let ys = grid(-ymax, ymax, 1400);
         let mut branches: Vec<Vec<(f64, f64)>> = vec![Vec::new(); d];
         for &y in &ys {
-            let roots = real_roots(&lambda_poly(&spec, y));
+            let roots = dressing::spectral::algebraic::curve_lambdas(&top, &state, y);
             for (k, &l) in roots.iter().enumerate().take(d) {
                 branches[k].push((l, y));
                 rows.push(vec![n as f64 + 1.0, 0.0, k as f64, l, y]);

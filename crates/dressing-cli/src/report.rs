@@ -386,9 +386,7 @@ fn top3d_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
     let drift = i0
         .iter()
         .zip(&i1)
-        .map(|(a, b)| {
-            (b.value - a.value).norm() / a.value.norm().max(a.scale).max(f64::MIN_POSITIVE)
-        })
+        .map(|(a, b)| a.change_vs_size(b.value))
         .fold(0.0, f64::max);
     out.push(Claim {
         id: "top3d-invariants",
@@ -396,12 +394,14 @@ fn top3d_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
         label: "(Bog2)",
         statement: format!(
             "The {} invariants of the 3-D top (set 1: H and the coefficients of its spectral \
-             curve) stay constant along a DOP853 solution over t ∈ [0, 1] (largest relative drift).",
-            i0.len()
+             curve) stay constant along a DOP853 solution over t ∈ [0, 1] (largest change \
+             against the size of the terms), while the state moves by {:.2}.",
+            i0.len(),
+            moved(&y0, &y1)
         ),
         expected: json_num(0.0),
         computed: json_num(drift),
-        error: drift,
+        error: drift_error(drift, moved(&y0, &y1)),
         // global DOP853 error ≈ rtol × steps (≲ 30) × condition (≲ 3): 1e2 · rtol, as in
         // tests/invariants.rs
         tolerance: 1e2 * rtol,
@@ -481,6 +481,23 @@ fn soliton_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
         tolerance: 1e-12,
     });
     Ok(())
+}
+
+/// Largest change of a packed state: a drift claim only means something if the state moved.
+fn moved(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The error of an invariant claim: the drift, or ∞ (a failed claim) if the state barely moved.
+fn drift_error(drift: f64, moved: f64) -> f64 {
+    if moved > 1e-3 {
+        drift
+    } else {
+        f64::INFINITY
+    }
 }
 
 fn cm(e: &[[f64; 3]]) -> CMat {
@@ -575,9 +592,7 @@ fn chain_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
     let drift = i0
         .iter()
         .zip(&i1)
-        .map(|(a, b)| {
-            (b.value - a.value).norm() / a.value.norm().max(a.scale).max(f64::MIN_POSITIVE)
-        })
+        .map(|(a, b)| a.change_vs_size(b.value))
         .fold(0.0, f64::max);
     out.push(Claim {
         id: "chain3-invariants",
@@ -585,12 +600,14 @@ fn chain_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
         label: "(fbtop)",
         statement: format!(
             "The {} invariants of a generic 3×3 dressing chain with α = 0 (tr CᵏF and the \
-             coefficients of det(𝓛 + λ)) stay constant along DOP853 over x ∈ [0, 1].",
-            i0.len()
+             coefficients of det(𝓛 + λ)) stay constant along DOP853 over x ∈ [0, 1], while \
+             the state moves by {:.2}.",
+            i0.len(),
+            moved(&s.pack(), &y1)
         ),
         expected: json_num(0.0),
         computed: json_num(drift),
-        error: drift,
+        error: drift_error(drift, moved(&s.pack(), &y1)),
         // global DOP853 error ≈ rtol × steps (≲ 30) × condition (≲ 3): 1e2 · rtol, as in
         // tests/invariants.rs
         tolerance: 1e2 * rtol,

@@ -224,6 +224,13 @@ impl Invariant {
         }
     }
 
+    /// Change from this (initial) value to `now` relative to the size of the terms that form
+    /// the invariant, `max(|I(x₀)|, scale)`: the measure against which an integrator's error is
+    /// judged (an invariant small by cancellation would inflate [`Invariant::rel_change`]).
+    pub fn change_vs_size(&self, now: Complex64) -> f64 {
+        (now - self.value).norm() / self.value.norm().max(self.scale).max(f64::MIN_POSITIVE)
+    }
+
     /// Relative change from this (initial) value to `now` (see the module docs).
     pub fn rel_change(&self, now: Complex64) -> f64 {
         (now - self.value).norm() / self.drift_denominator()

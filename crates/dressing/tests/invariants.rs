@@ -42,7 +42,7 @@ fn max_drift(a: &[Invariant], b: &[Invariant]) -> (f64, String) {
     let mut worst = (0.0, String::new());
     for (i, j) in a.iter().zip(b) {
         assert_eq!(i.name, j.name);
-        let r = (j.value - i.value).norm() / i.value.norm().max(i.scale).max(f64::MIN_POSITIVE);
+        let r = i.change_vs_size(j.value);
         if r > worst.0 {
             worst = (r, i.name.clone());
         }

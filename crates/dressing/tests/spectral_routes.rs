@@ -70,3 +70,28 @@ fn floquet_and_algebraic_routes_agree_on_random_2d_tops() {
     }
     assert!(compared >= 8, "only {compared} tops compared");
 }
+
+/// The points of the real curve above y (eigenvalues of P + y²J² + iyM) lie on (spectop):
+/// det(μ²J² − μM − P + λI) = 0 at μ = iy, checked with the interpolated curve polynomial.
+#[test]
+fn curve_lambdas_lie_on_the_spectral_curve() {
+    use dressing::lax::SpectralCurve;
+    use dressing::spectral::algebraic::curve_lambdas;
+    use num_complex::Complex64;
+    for n in 1..=4 {
+        let (top, s) = dressing::exact::example1::top3d(n).unwrap();
+        let (cm, cs) = top.to_chain(&s);
+        let curve = SpectralCurve::of_chain(&cm, &cs);
+        for k in 0..21 {
+            let y = -5.0 + 0.5 * k as f64;
+            let ls = curve_lambdas(&top, &s, y);
+            assert_eq!(ls.len(), 3);
+            for l in ls {
+                let v = curve.eval(Complex64::new(0.0, y), Complex64::new(l, 0.0));
+                // scale of the terms: the product of the three (λ − λ_k) factors' sizes
+                let scale = (1.0 + l.abs()).powi(3) * (1.0 + y * y).powi(3);
+                assert!(v.norm() < 1e-11 * scale, "set {n}, y = {y}, λ = {l}: {v}");
+            }
+        }
+    }
+}

@@ -1206,3 +1206,24 @@ impl std::ops::Div for Dd {
         Dd { hi, lo } + Dd::from(q3)
     }
 }
+
+/// The points of the real spectral curve (spectop) above a given y: with μ = iy,
+/// `det(μ²J² − μM − P + λI) = det(λI − H(y))` with the Hermitian
+/// `H(y) = P + y²J² + iyM`, so the λ on the curve are the d real eigenvalues of H(y),
+/// ascending (Hermitian QR: no polynomial root finding, no loss at folds of the curve).
+pub fn curve_lambdas(top: &Top, s: &TopState, y: f64) -> Vec<f64> {
+    let d = top.dim();
+    let j = top.j();
+    let m = top.momentum(&s.omega);
+    let h = nalgebra::DMatrix::<Complex64>::from_fn(d, d, |a, b| {
+        let jj = if a == b { y * y * j[a] * j[a] } else { 0.0 };
+        Complex64::new(s.p[(a, b)] + jj, y * m[(a, b)])
+    });
+    let mut v: Vec<f64> = nalgebra::linalg::SymmetricEigen::new(h)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v
+}
