@@ -2,15 +2,19 @@
 """Monodromy throughput for the 2x2 pseudo-Mathieu potential (A), A = 3, over one period pi,
 at the same lambda points, side by side in one run:
 
-- dressing (Magnus 4 and 6 with precomputed lambda-polynomial exponents; the Rust example
-  crates/dressing/examples/monodromy_throughput.rs),
+- dressing (Magnus 4 and 6 with precomputed lambda-polynomial exponents, and the window
+  monodromy: Chebyshev interpolants in lambda of block propagators, built once for the window;
+  the Rust example crates/dressing/examples/monodromy_throughput.rs),
 - pyslise (PyPI; Matslise 3's matrix propagator `Pyscs`),
 - SciPy solve_ivp(method="DOP853", rtol=1e-12) on the 16 real equations Psi' = A Psi.
 
-Every method is scored against the closed-form monodromy of (A) (phi = R psi turns (A) into the
-constant-coefficient system (mat)). Errors: the largest relative matrix error and the largest
-multiplier error (relative to max(1, |tau|)) over the lambda points, which avoid band edges
-and closed gaps (there multipliers collide and are ill-conditioned for every method).
+Every method is scored against the 40-digit mpmath monodromy of (A) and its exact multipliers
+-exp(pi kappa) (crates/dressing/tests/data/spectral/pseudo_mathieu_monodromy.py; phi = R psi
+turns (A) into the constant-coefficient system (mat)). Errors: the largest relative matrix
+error (Frobenius) and the largest multiplier error (numpy eigenvalues of each method's
+matrix, the same extraction for all, relative to max(1, |tau|)) over the lambda points, which
+avoid band edges and closed gaps (there multipliers collide and are ill-conditioned for every
+method). Floor: the eigenvalues of the correctly rounded exact matrices are off by 5.1e-14.
 
 Usage: python3 bench/monodromy_peers.py   (installs numpy, scipy and pyslise if missing)
 """
@@ -34,7 +38,7 @@ def ensure(mods):
         subprocess.check_call([sys.executable, "-m", "pip", "install", "--quiet", *missing])
 
 
-ensure([("numpy", "numpy"), ("scipy", "scipy"), ("pyslise", "pyslise")])
+ensure([("numpy", "numpy"), ("scipy", "scipy"), ("pyslise", "pyslise"), ("mpmath", "mpmath")])
 import numpy as np  # noqa: E402
 import pyslise  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
@@ -51,36 +55,26 @@ def U(x):
     return A * np.array([[c, s], [s, -c]])
 
 
-def exact(lam):
-    k = np.zeros((4, 4))
-    k[0, 2] = k[1, 3] = 1.0
-    k[2, 0] = A - (lam - 1.0)
-    k[3, 1] = -A - (lam - 1.0)
-    k[2, 3] = 2.0
-    k[3, 2] = -2.0
-
-    def g(x):
-        s, c = np.sin(x), np.cos(x)
-        rt = np.array([[c, -s], [s, c]])
-        drt = np.array([[-s, -c], [c, -s]])
-        out = np.zeros((4, 4))
-        out[:2, :2] = rt
-        out[2:, :2] = drt
-        out[2:, 2:] = rt
-        return out
-
-    return g(np.pi) @ expm(np.pi * k) @ np.linalg.inv(g(0.0))
+REFERENCE = os.path.join(ROOT, "crates", "dressing", "tests", "data", "spectral",
+                         "pseudo_mathieu_monodromy.json")
 
 
-EXACT = [exact(l) for l in LAMBDAS]
+def load_reference():
+    with open(REFERENCE) as f:
+        pts = [p for p in json.load(f)["points"] if p["a"] == A]
+    assert [p["lambda"] for p in pts] == LAMBDAS, "reference points differ from LAMBDAS"
+    return ([np.array(p["matrix"]) for p in pts],
+            [np.array([complex(a, b) for a, b in p["multipliers"]]) for p in pts])
+
+
+EXACT, EXACT_TAU = load_reference()
 
 
 def errors(mats):
     me = max(np.linalg.norm(m - e) / np.linalg.norm(e) for m, e in zip(mats, EXACT))
     te = 0.0
-    for m, e in zip(mats, EXACT):
+    for m, b in zip(mats, EXACT_TAU):
         a = np.linalg.eigvals(m)
-        b = np.linalg.eigvals(e)
         te = max(te, max(min(abs(x - y) / max(1.0, abs(y)) for y in b) for x in a))
     return me, te
 
@@ -89,17 +83,18 @@ def run_pyslise(tol):
     t0 = time.perf_counter()
     p = pyslise.Pyscs(U, 2, 0.0, np.pi, tolerance=tol)
     setup = time.perf_counter() - t0
-    z, i2 = np.zeros((2, 2)), np.eye(2)
-    mats = []
-    t0 = time.perf_counter()
-    for lam in LAMBDAS:
-        (y1, dy1), _ = p.propagate(lam, (i2, z), 0.0, np.pi)
-        (y2, dy2), _ = p.propagate(lam, (z, i2), 0.0, np.pi)
-        m = np.zeros((4, 4))
-        m[:2, :2], m[2:, :2] = y1, dy1
-        m[:2, 2:], m[2:, 2:] = y2, dy2
-        mats.append(m)
-    per = (time.perf_counter() - t0) / len(LAMBDAS)
+    # one call per lambda with the four columns of the identity as initial data
+    y0, dy0 = np.zeros((2, 4)), np.zeros((2, 4))
+    y0[:, :2] = np.eye(2)
+    dy0[:, 2:] = np.eye(2)
+    per = float("inf")
+    for _ in range(3):  # the least of three timings (the machine is shared)
+        mats = []
+        t0 = time.perf_counter()
+        for lam in LAMBDAS:
+            (y, dy), _ = p.propagate(lam, (y0, dy0), 0.0, np.pi)
+            mats.append(np.vstack([y, dy]))
+        per = min(per, (time.perf_counter() - t0) / len(LAMBDAS))
     return per, setup, errors(mats)
 
 
@@ -117,7 +112,7 @@ def run_scipy(rtol):
         sol = solve_ivp(rhs, (0.0, np.pi), np.eye(4).ravel(), method="DOP853", rtol=rtol, atol=rtol * 1e-2)
         mats.append(sol.y[:, -1].reshape(4, 4))
     per = (time.perf_counter() - t0) / len(LAMBDAS)
-    return per, errors(mats)
+    return per, 0.0, errors(mats)
 
 
 def main():
@@ -127,33 +122,41 @@ def main():
     ours = [json.loads(l) for l in out.decode().splitlines() if l.startswith("{")]
     rows = []
     for r in ours:
-        rows.append((r["method"] + f", {r['steps']} steps", r["us_per_lambda"] * 1e-6,
-                     r["max_matrix_error"], r["max_multiplier_error"]))
+        mats = [np.array(m).reshape(4, 4) for m in r["matrices"]]
+        name = r["method"] if "window" in r["method"] else r["method"] + f", {r['steps']} steps"
+        rows.append((name, r["us_per_lambda"] * 1e-6, r["setup_ms"] * 1e-3, *errors(mats)))
     for tol in [1e-10, 1e-12, 1e-14]:
         per, setup, (me, te) = run_pyslise(tol)
-        rows.append((f"pyslise Pyscs, tolerance {tol:g} (setup {setup * 1e3:.1f} ms)", per, me, te))
-    per, (me, te) = run_scipy(1e-12)
-    rows.append(("SciPy DOP853, rtol 1e-12", per, me, te))
+        rows.append((f"pyslise Pyscs, tolerance {tol:g}", per, setup, me, te))
+    per, setup, (me, te) = run_scipy(1e-12)
+    rows.append(("SciPy DOP853, rtol 1e-12", per, setup, me, te))
     print(f"pseudo-Mathieu (A), A = {A:g}, {COUNT} lambda in [{LO:g}, {HI:g}], one core")
     print()
-    print("| method | time per λ | λ per second | max matrix error | max multiplier error |")
-    print("|---|---|---|---|---|")
-    for name, per, me, te in rows:
-        print(f"| {name} | {per * 1e6:.1f} µs | {1 / per:.0f} | {me:.1e} | {te:.1e} |")
-    # ratios at equal or better error (multiplier error <= 1e-12)
-    def best(pred):
-        c = [r for r in rows if pred(r[0]) and r[3] <= 1e-12]
-        return min(c, key=lambda r: r[1]) if c else None
-    ours_b = best(lambda n: n.startswith("dressing"))
-    py_b = best(lambda n: n.startswith("pyslise"))
-    sp = [r for r in rows if r[0].startswith("SciPy")][0]
+    print("| method | time per λ | λ per second | setup | λ/s, setup spread over 100 λ | "
+          "over 1000 λ | max matrix error | max multiplier error |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, per, setup, me, te in rows:
+        print(f"| {name} | {per * 1e6:.2f} µs | {1 / per:.0f} | {setup * 1e3:.1f} ms | "
+              f"{1 / (per + setup / 100):.0f} | {1 / (per + setup / 1000):.0f} | {me:.1e} | {te:.1e} |")
     print()
-    if ours_b and py_b:
-        print(f"at multiplier error <= 1e-12: dressing {1 / ours_b[1]:.0f} λ/s ({ours_b[0]}), "
-              f"pyslise {1 / py_b[1]:.0f} λ/s ({py_b[0]}): ratio {py_b[1] / ours_b[1]:.2f}")
-    if ours_b:
-        print(f"SciPy DOP853 rtol 1e-12: {1 / sp[1]:.0f} λ/s (error {sp[3]:.1e}): ratio {sp[1] / ours_b[1]:.1f}")
-
+    sp = [r for r in rows if r[0].startswith("SciPy")][0]
+    pys = [r for r in rows if r[0].startswith("pyslise")]
+    for limit in [1e-13, 1e-12]:
+        c = [r for r in rows if r[0].startswith("dressing") and r[4] <= limit]
+        if not c:
+            print(f"at multiplier error <= {limit:g}: no dressing method")
+            continue
+        ours_b = min(c, key=lambda r: r[1])
+        # pyslise: its fastest setting at this error, else its most accurate one
+        ok = [r for r in pys if r[4] <= limit]
+        py_b = min(ok, key=lambda r: r[1]) if ok else min(pys, key=lambda r: r[4])
+        which = "fastest at this error" if ok else f"none reaches it; its most accurate, {py_b[4]:.1e}"
+        print(f"at multiplier error <= {limit:g}: dressing {1 / ours_b[1]:.0f} λ/s ({ours_b[0]}, "
+              f"error {ours_b[4]:.1e}); pyslise {1 / py_b[1]:.0f} λ/s ({py_b[0]}, {which}): "
+              f"ratio {py_b[1] / ours_b[1]:.0f}, with both setups spread over 100 λ "
+              f"{(py_b[1] + py_b[2] / 100) / (ours_b[1] + ours_b[2] / 100):.1f}, over 1000 λ "
+              f"{(py_b[1] + py_b[2] / 1000) / (ours_b[1] + ours_b[2] / 1000):.1f}; "
+              f"SciPy DOP853 rtol 1e-12 (error {sp[4]:.1e}): ratio {sp[1] / ours_b[1]:.0f}")
 
 if __name__ == "__main__":
     main()

@@ -8,8 +8,9 @@ use dressing::ode::magnus::MagnusOrder;
 use dressing::spectral::algebraic::AlgebraicSpectrum;
 use dressing::spectral::bands::{band_structure_with_progress, BandOptions, BandStructure};
 use dressing::spectral::discrete::{galerkin_levels, oscillator_levels, GalerkinOptions, Level};
-use dressing::spectral::floquet::Monodromy;
+use dressing::spectral::floquet::{FloquetMap, Monodromy};
 use dressing::spectral::solution::SolutionPotential;
+use dressing::spectral::window::WindowMonodromy;
 use dressing::spectral::Potential;
 use dressing::top::{Top, TopState};
 use serde_json::{json, Value};
@@ -44,6 +45,11 @@ pub struct SpectrumArgs {
     /// Target relative accuracy of the monodromy [default: 1e-13].
     #[arg(long, default_value_t = 1e-13)]
     pub tol: f64,
+    /// Monodromy used by the band scan of a real symmetric potential: window (Chebyshev
+    /// interpolants of block propagators on the window, about 1e-14 relative; used when
+    /// --tol ≥ 1e-13) or magnus (one exponential per Magnus step and λ) [default: window].
+    #[arg(long, default_value = "window")]
+    pub scan: String,
 }
 
 /// Options of `eigen`.
@@ -282,9 +288,47 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
             run.est
         );
         if let Some((lo, hi)) = window {
+            let scan = args.scan.to_ascii_lowercase();
+            if scan != "window" && scan != "magnus" {
+                return Err(UserError {
+                    file: None,
+                    field: Some("--scan".into()),
+                    message: format!(
+                        "unknown scan monodromy \"{}\"; the choices are window and magnus",
+                        args.scan
+                    ),
+                });
+            }
+            // the window monodromy where it applies (real symmetric potential, accuracy
+            // asked for not below its ~1e-14); Magnus otherwise
+            let win =
+                (scan == "window" && args.tol >= 1e-13 && pot.is_real() && pot.is_symmetric())
+                    .then(|| WindowMonodromy::new(pot.as_ref(), lo, hi).ok())
+                    .flatten();
+            let map: &dyn FloquetMap = match &win {
+                Some(w) => {
+                    out.insert(
+                        "scan".into(),
+                        json!({"monodromy": "window", "blocks": w.blocks(),
+                               "chebyshev_points": w.points(), "magnus6_substeps": w.substeps(),
+                               "interpolation_tail": json_num(w.interpolation_tail())}),
+                    );
+                    text += &format!(
+                        "scan: window monodromy ({} blocks × {} Chebyshev points, tail {:.1e})\n",
+                        w.blocks(),
+                        w.points(),
+                        w.interpolation_tail()
+                    );
+                    w
+                }
+                None => {
+                    out.insert("scan".into(), json!({"monodromy": "magnus"}));
+                    &run.mono
+                }
+            };
             let bar = crate::progress::Bar::new("scanning λ");
             let bs = band_structure_with_progress(
-                &run.mono,
+                map,
                 Some(pot.as_ref()),
                 lo,
                 hi,

@@ -424,6 +424,19 @@ fn spectrum_of_the_pseudo_mathieu_example() {
     let edges = v["edges"].as_array().unwrap();
     assert!(edges.iter().all(|e| e["kind"] == "antiperiodic"));
     assert!(v["method"].as_str().unwrap().starts_with("floquet"));
+    // the scan ran on the window monodromy; the Magnus scan finds the same edges
+    assert_eq!(v["scan"]["monodromy"], "window");
+    assert!(v["scan"]["interpolation_tail"].as_f64().unwrap() < 1e-13);
+    let m = spectrum_json(
+        &root().join("examples/potential-pseudo-mathieu.toml"),
+        &["--lambda", "-3:20", "--scan", "magnus"],
+    );
+    assert_eq!(m["scan"]["monodromy"], "magnus");
+    let em = m["edges"].as_array().unwrap();
+    assert_eq!(em.len(), edges.len());
+    for (x, y) in edges.iter().zip(em) {
+        assert!((x["lambda"].as_f64().unwrap() - y["lambda"].as_f64().unwrap()).abs() < 1e-10);
+    }
 }
 
 #[test]
@@ -560,6 +573,8 @@ fn spectrum_bad_window() {
     assert_user_error(st, &err, &["option `--lambda`", "MIN < MAX"]);
     let (st, _, err) = simulate_text_cmd("spectrum", PM, &["--lambda", "abc"]);
     assert_user_error(st, &err, &["option `--lambda`"]);
+    let (st, _, err) = simulate_text_cmd("spectrum", PM, &["--lambda", "0:1", "--scan", "cpm"]);
+    assert_user_error(st, &err, &["option `--scan`", "window and magnus"]);
 }
 
 #[test]

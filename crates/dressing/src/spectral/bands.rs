@@ -21,7 +21,7 @@
 //! or more than one sign change, is bisected, so no change of multiplicity between grid points
 //! goes unreported.
 
-use crate::spectral::floquet::{discriminant, poly_eval, FloquetError, Monodromy};
+use crate::spectral::floquet::{discriminant, poly_eval, FloquetError, FloquetMap};
 use crate::spectral::hill::{self, Boundary};
 use crate::spectral::Potential;
 use rayon::prelude::*;
@@ -154,7 +154,7 @@ struct Sample {
     f: [f64; 3],
 }
 
-fn sample(mono: &Monodromy, lambda: f64) -> Result<Sample, FloquetError> {
+fn sample(mono: &dyn FloquetMap, lambda: f64) -> Result<Sample, FloquetError> {
     let p = mono.analyse(lambda)?;
     let d = &p.lyapunov;
     Ok(Sample {
@@ -177,7 +177,7 @@ fn sign_change(a: f64, b: f64) -> bool {
 /// Refine a sign change of component `k` between samples `a` and `b` by bisection on λ
 /// (robust, and it keeps a bracket whose width is the error bound).
 fn refine(
-    mono: &Monodromy,
+    mono: &dyn FloquetMap,
     k: usize,
     mut a: Sample,
     mut b: Sample,
@@ -210,13 +210,15 @@ fn refine(
     }
 }
 
-/// Compute the band structure of `mono` on [lo, hi].
+/// Compute the band structure of `mono` on [lo, hi] (a [`crate::spectral::floquet::Monodromy`],
+/// or a [`crate::spectral::window::WindowMonodromy`] whose window contains [lo, hi]: every
+/// sample is taken inside [lo, hi]).
 ///
 /// With `potential` given (the one `mono` was built from), closed gaps are found as double
 /// periodic/antiperiodic eigenvalues by Hill's method ([`crate::spectral::hill`]); without
 /// it, only those that round-off split into a pair of crossings are reported.
 pub fn band_structure(
-    mono: &Monodromy,
+    mono: &dyn FloquetMap,
     potential: Option<&dyn Potential>,
     lo: f64,
     hi: f64,
@@ -228,7 +230,7 @@ pub fn band_structure(
 /// [`band_structure`] reporting progress: `progress(done, total)` is called (from any thread)
 /// as the grid samples are evaluated.
 pub fn band_structure_with_progress(
-    mono: &Monodromy,
+    mono: &dyn FloquetMap,
     potential: Option<&dyn Potential>,
     lo: f64,
     hi: f64,
@@ -410,8 +412,9 @@ pub fn band_structure_with_progress(
                     continue;
                 }
                 let delta = 1e-4 * scale;
-                let below = sample(mono, l - delta)?;
-                let above = sample(mono, l + delta)?;
+                // (inside the window: a window monodromy is defined there only)
+                let below = sample(mono, (l - delta).max(lo))?;
+                let above = sample(mono, (l + delta).min(hi))?;
                 evals += 2;
                 if below.mult == above.mult && below.mult > 0 {
                     closed.push(ClosedGap {

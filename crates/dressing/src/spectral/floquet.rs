@@ -47,6 +47,38 @@ pub enum FloquetError {
         /// Last relative change.
         change: f64,
     },
+    /// Block propagators need a real potential and a block count dividing the step count.
+    #[error(
+        "block propagators need a real potential and a block count dividing the {steps} \
+         steps (got {blocks} blocks)"
+    )]
+    BadBlocks {
+        /// Blocks asked for.
+        blocks: usize,
+        /// Magnus steps per period.
+        steps: usize,
+    },
+    /// A λ-window must have finite ends with min < max.
+    #[error("the λ-window [{lo}, {hi}] must have finite ends with min < max")]
+    BadWindow {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
+    /// λ outside the window an interpolated monodromy was built for.
+    #[error("λ = {lambda} is outside the window [{lo}, {hi}] of the interpolated monodromy")]
+    OutsideWindow {
+        /// The λ asked for.
+        lambda: f64,
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
+    /// The interpolated monodromy needs a real potential.
+    #[error("the interpolated monodromy needs a real potential")]
+    NotReal,
     /// An eigenvalue computation failed.
     #[error("{0}")]
     Linalg(#[from] linalg::LinalgError),
@@ -296,18 +328,7 @@ impl Monodromy {
             return self.matrix_fixed::<6>(lambda.re);
         }
         if self.real && lambda.im == 0.0 {
-            let l = lambda.re;
-            let mut m = nalgebra::DMatrix::<f64>::identity(n, n);
-            let mut om = nalgebra::DMatrix::<f64>::zeros(n, n);
-            for s in &self.real_steps {
-                om.copy_from(&s[s.len() - 1]);
-                for c in s.iter().rev().skip(1) {
-                    om *= l;
-                    om += c;
-                }
-                m = expm_real(&om) * m;
-            }
-            return m.map(|v| Complex64::new(v, 0.0));
+            return block_dyn(&self.real_steps, lambda.re, n).map(|v| Complex64::new(v, 0.0));
         }
         let mut m = CMat::identity(n, n);
         let mut om = CMat::zeros(n, n);
@@ -318,20 +339,40 @@ impl Monodromy {
         m
     }
 
+    /// The propagators over `blocks` equal consecutive parts of the period at a real λ, for a
+    /// real potential: block b is the product of the steps `b·n/blocks .. (b+1)·n/blocks`
+    /// (n = [`Monodromy::n_steps`], which `blocks` must divide), so that
+    /// `M(λ) = S_{blocks−1} ⋯ S_1 S_0`. Used to build [`crate::spectral::window`].
+    pub fn block_propagators(
+        &self,
+        lambda: f64,
+        blocks: usize,
+    ) -> Result<Vec<nalgebra::DMatrix<f64>>, FloquetError> {
+        if !self.real || blocks == 0 || !self.steps.len().is_multiple_of(blocks) {
+            return Err(FloquetError::BadBlocks {
+                blocks,
+                steps: self.steps.len(),
+            });
+        }
+        let per = self.steps.len() / blocks;
+        let n = 2 * self.d;
+        let chunks = self.real_steps.chunks(per);
+        let out = match n {
+            4 => chunks
+                .map(|c| dyn_of(&block_fixed::<4>(c, lambda)))
+                .collect(),
+            6 => chunks
+                .map(|c| dyn_of(&block_fixed::<6>(c, lambda)))
+                .collect(),
+            _ => chunks.map(|c| block_dyn(c, lambda, n)).collect(),
+        };
+        Ok(out)
+    }
+
     /// The real monodromy in fixed-size arithmetic (N = 2d = 4 or 6): no heap allocation in
     /// the loop over steps.
     fn matrix_fixed<const N: usize>(&self, l: f64) -> CMat {
-        type M<const N: usize> = nalgebra::SMatrix<f64, N, N>;
-        let mut m = M::<N>::identity();
-        let mut om = M::<N>::zeros();
-        for s in &self.real_steps {
-            om.copy_from(&s[s.len() - 1]);
-            for c in s.iter().rev().skip(1) {
-                om *= l;
-                om += c;
-            }
-            m = expm_fixed(&om) * m;
-        }
+        let m = block_fixed::<N>(&self.real_steps, l);
         CMat::from_fn(N, N, |i, j| Complex64::new(m[(i, j)], 0.0))
     }
 
@@ -344,6 +385,72 @@ impl Monodromy {
             self.is_real_symmetric(),
         )
     }
+}
+
+/// A map λ ↦ M(λ) that Floquet analyses and band scans can sample: [`Monodromy`] (any λ) or
+/// [`crate::spectral::window::WindowMonodromy`] (real λ in its window).
+pub trait FloquetMap: Send + Sync {
+    /// The period T.
+    fn period(&self) -> f64;
+    /// Whether the potential is real symmetric (self-adjoint Floquet theory applies).
+    fn is_real_symmetric(&self) -> bool;
+    /// Floquet data at a real λ.
+    fn analyse(&self, lambda: f64) -> Result<FloquetPoint, FloquetError>;
+}
+
+impl FloquetMap for Monodromy {
+    fn period(&self) -> f64 {
+        Monodromy::period(self)
+    }
+    fn is_real_symmetric(&self) -> bool {
+        Monodromy::is_real_symmetric(self)
+    }
+    fn analyse(&self, lambda: f64) -> Result<FloquetPoint, FloquetError> {
+        Monodromy::analyse(self, lambda)
+    }
+}
+
+/// The product of the step exponentials of `steps` (real λ-polynomial exponents) at λ.
+fn block_fixed<const N: usize>(
+    steps: &[Vec<nalgebra::DMatrix<f64>>],
+    lambda: f64,
+) -> nalgebra::SMatrix<f64, N, N> {
+    type M<const N: usize> = nalgebra::SMatrix<f64, N, N>;
+    let mut m = M::<N>::identity();
+    let mut om = M::<N>::zeros();
+    for s in steps {
+        om.copy_from(&s[s.len() - 1]);
+        for c in s.iter().rev().skip(1) {
+            om *= lambda;
+            om += c;
+        }
+        m = expm_fixed(&om) * m;
+    }
+    m
+}
+
+/// [`block_fixed`] for any size 2d = n (heap matrices).
+fn block_dyn(
+    steps: &[Vec<nalgebra::DMatrix<f64>>],
+    lambda: f64,
+    n: usize,
+) -> nalgebra::DMatrix<f64> {
+    let mut m = nalgebra::DMatrix::<f64>::identity(n, n);
+    let mut om = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for s in steps {
+        om.copy_from(&s[s.len() - 1]);
+        for c in s.iter().rev().skip(1) {
+            om *= lambda;
+            om += c;
+        }
+        m = expm_real(&om) * m;
+    }
+    m
+}
+
+/// A fixed-size matrix as a dynamic one.
+pub(crate) fn dyn_of<const N: usize>(m: &nalgebra::SMatrix<f64, N, N>) -> nalgebra::DMatrix<f64> {
+    nalgebra::DMatrix::from_fn(N, N, |i, j| m[(i, j)])
 }
 
 /// Floquet data at one λ.
@@ -547,8 +654,9 @@ pub fn analyse(
     lambda: f64,
     real_symmetric: bool,
 ) -> Result<FloquetPoint, FloquetError> {
-    let multipliers = linalg::eigenvalues(m)?;
+    let mut multipliers = linalg::eigenvalues(m)?;
     if real_symmetric {
+        pair_multipliers(&mut multipliers);
         let lyap = lyapunov_polynomial(m, d);
         let count = sturm_count(&lyap, -1.0 - 1e-300, 1.0);
         let j = symplectic_defect(m, d);
@@ -573,6 +681,32 @@ pub fn analyse(
             method: MultiplicityMethod::UnitCircleThreshold,
             symplectic_defect: 0.0,
         })
+    }
+}
+
+/// For a real symplectic monodromy the multipliers come in pairs τ, 1/τ. A small multiplier
+/// |τ| < 1 computed directly carries the absolute error ε‖M‖ of the large ones, which is
+/// large relative to |τ|; replaced by 1/τ_b for its partner τ_b (the large multiplier with
+/// 1/τ_b nearest to τ), it is as accurate relative to itself as τ_b. Multipliers within
+/// 1e-6 of the unit circle are left as computed.
+pub fn pair_multipliers(taus: &mut [Complex64]) {
+    let large: Vec<Complex64> = taus
+        .iter()
+        .copied()
+        .filter(|t| t.norm() > 1.0 + 1e-6)
+        .collect();
+    if large.is_empty() {
+        return;
+    }
+    for t in taus.iter_mut() {
+        if t.norm() < 1.0 - 1e-6 {
+            let partner = large
+                .iter()
+                .map(|b| b.inv())
+                .min_by(|a, b| (a - *t).norm().total_cmp(&(b - *t).norm()))
+                .expect("non-empty");
+            *t = partner;
+        }
     }
 }
 

@@ -8,6 +8,8 @@
 //! - [`solution`]: potentials (ufb), (schbog) from solutions, with the period found by events.
 //! - [`algebraic`]: the algebraic route of Theorem 3 for tops: multiplicities from the
 //!   purely imaginary roots μ of (spectop), band edges from a discriminant and spec P.
+//! - [`window`]: the monodromy on a λ-window from Chebyshev-interpolated block propagators
+//!   (the fast path of band scans).
 //! - [`discrete`]: discrete spectra of confining potentials by a Hermite–Galerkin method.
 
 pub mod algebraic;
@@ -17,5 +19,6 @@ pub mod floquet;
 pub mod hill;
 pub mod potential;
 pub mod solution;
+pub mod window;
 
 pub use potential::Potential;
