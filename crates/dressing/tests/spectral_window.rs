@@ -162,6 +162,41 @@ fn random_potentials_agree_with_converged_magnus() {
     }
 }
 
+/// Wide windows, deep below the spectrum and far above it, and a narrow one: the block
+/// count follows √Λ (13, 126 and 4 blocks here) and the window monodromy agrees with Magnus 6
+/// converged to 1e-14. At |λ| ~ 1e4 both are at their rounding floor (the setup's substep
+/// refinement stops on a plateau near 2e-13; measured agreement 3.8e-13), hence 2e-12.
+#[test]
+fn wide_and_narrow_windows_agree_with_converged_magnus() {
+    let u = PseudoMathieu { a: 3.0 };
+    for (lo, hi, bound) in [
+        (-100.0, 10.0, 5e-13),
+        (100.0, 10000.0, 2e-12),
+        (4.0, 4.001, 1e-13),
+    ] {
+        let win = WindowMonodromy::new(&u, lo, hi).unwrap();
+        let probes: Vec<f64> = (0..5)
+            .map(|k| lo + (hi - lo) * (k as f64 + 0.37) / 5.0)
+            .collect();
+        let (mono, _) = Monodromy::converged(&u, MagnusOrder::Six, &probes, 1e-14).unwrap();
+        let worst = probes
+            .iter()
+            .map(|&l| {
+                let a = win.matrix(l).unwrap();
+                let b = mono.matrix(Complex64::new(l, 0.0));
+                (&a - &b).norm() / b.norm()
+            })
+            .fold(0.0, f64::max);
+        eprintln!(
+            "[{lo}, {hi}]: {} blocks × {} points, substep change {:.1e}: {worst:.1e}",
+            win.blocks(),
+            win.points(),
+            win.substep_change()
+        );
+        assert!(worst < bound, "[{lo}, {hi}]: {worst:e}");
+    }
+}
+
 /// The band structure computed on the window monodromy is the one of Magnus 6: the same
 /// multiplicities and edges (to the 1e-12 refinement tolerance, times the accuracy of the two
 /// monodromies over the slope of the crossing functions: 1e-10 is ample).

@@ -18,7 +18,9 @@
 //! [`crate::spectral::floquet::Monodromy::block_propagators`]) and combined by Richardson
 //! extrapolation, `(64 S_{2m} − S_m)/63` (Magnus 6 is symmetric, so its error expands in h⁶,
 //! h⁸, …); m is doubled until the extrapolants from (m/2, m) and (m, 2m) substeps agree to
-//! 1e-14 at both ends of the window, so the one used is accurate to about 1e-14/255.
+//! 1e-14 at both ends of the window, so the one used is accurate to about 1e-14/255 (or
+//! until the agreement stops improving, below 1e-11: the rounding floor of long products
+//! at large |λ|, reported by [`WindowMonodromy::substep_change`]).
 //! P is doubled from 16 until the last Chebyshev
 //! coefficients of every block are at rounding level (below 2e-15 of the largest, or no
 //! longer shrinking under doubling while below 1e-13), else B is doubled.
@@ -37,8 +39,12 @@ use num_complex::Complex64;
 const BLOCK_PHASE: f64 = 2.5;
 /// Relative size of the last Chebyshev coefficients accepted as rounding level.
 const TAIL_TOL: f64 = 2e-15;
-/// The largest tail accepted as a rounding plateau (P doubled without improvement).
+/// The largest tail (or substep change) accepted as a rounding plateau (P or m doubled without
+/// improvement).
 const PLATEAU_MAX: f64 = 1e-13;
+/// The largest substep change accepted as a rounding plateau (at λ ~ 1e4 the floor of a
+/// Magnus product over a period is a few 1e-13).
+const SUBSTEP_PLATEAU_MAX: f64 = 1e-11;
 /// Agreement of successive Richardson extrapolants that stops the refinement of substeps.
 const SUBSTEP_TOL: f64 = 1e-14;
 
@@ -103,6 +109,7 @@ impl WindowMonodromy {
             .clamp(4, 1 << 12);
         let mut half = Steps::new(u, period, blocks * m / 2)?;
         let mut one = Steps::new(u, period, blocks * m)?;
+        let mut previous_change: Option<f64> = None;
         let (mut substeps, substep_change, mut setup) = loop {
             let two = Steps::new(u, period, blocks * 2 * m)?;
             let mut change = 0.0f64;
@@ -117,7 +124,10 @@ impl WindowMonodromy {
                     &richardson(&s_two, &s_one),
                 ));
             }
-            if change <= SUBSTEP_TOL {
+            // converged, or at the rounding floor: the change no longer shrinks (the h⁸
+            // error of the extrapolants would fall by 256 per doubling)
+            let plateau = previous_change.is_some_and(|p: f64| change > p / 4.0);
+            if change <= SUBSTEP_TOL || (plateau && change <= SUBSTEP_PLATEAU_MAX) {
                 let e = Extrapolation {
                     coarse: one,
                     fine: two,
@@ -135,6 +145,7 @@ impl WindowMonodromy {
             half = one;
             one = two;
             m *= 2;
+            previous_change = Some(change);
         };
         let center = 0.5 * (lo + hi);
         let radius = 0.5 * (hi - lo);
