@@ -1,6 +1,6 @@
 //! User-written potentials: a `[potential]` table with `U` as rows of expression strings in
-//! `x` (parsed by the `exmex` crate), numeric parameters defined in the same table, and an
-//! optional `period`.
+//! `x` (parsed by the `exmex` crate), optionally `U_imag` with the imaginary parts, numeric
+//! parameters defined in the same table, and an optional `period`.
 
 use crate::error::UserError;
 use dressing::linalg::CMat;
@@ -43,69 +43,31 @@ pub fn fix_unary_minus(s: &str) -> String {
 pub struct ExprPotential {
     d: usize,
     entries: Vec<Entry>,
+    /// The imaginary parts (`U_imag`), if given and not identically zero.
+    entries_imag: Option<Vec<Entry>>,
     period: Option<f64>,
     symmetric: bool,
 }
 
 impl ExprPotential {
-    /// Parse the rows of `U` with the parameters; `file` and `field` name errors.
+    /// Parse the rows of `U` (and of `U_imag`, the imaginary parts, if given) with the
+    /// parameters; `file` and the field name errors.
     pub fn parse(
         file: &Path,
         rows: &[Vec<String>],
+        rows_imag: Option<&[Vec<String>]>,
         params: &BTreeMap<String, f64>,
         period: Option<f64>,
     ) -> Result<Self, UserError> {
         let d = rows.len();
-        if d == 0 {
-            return Err(UserError::field(
-                file,
-                "potential.U",
-                "U is empty; write it as an array of rows",
-            ));
-        }
-        let mut entries = Vec::new();
-        for (i, r) in rows.iter().enumerate() {
-            if r.len() != d {
-                return Err(UserError::field(
-                    file,
-                    "potential.U",
-                    format!(
-                        "U must be square: it has {d} rows but row {} has {} entries",
-                        i + 1,
-                        r.len()
-                    ),
-                ));
-            }
-            for (j, text) in r.iter().enumerate() {
-                let field = format!("potential.U[{}][{}]", i + 1, j + 1);
-                let expr = exmex::parse::<f64>(&fix_unary_minus(text)).map_err(|e| {
-                    UserError::field(file, &field, format!("\"{text}\" does not parse: {e}"))
-                })?;
-                let mut vars = Vec::new();
-                for v in expr.var_names() {
-                    if v == "x" {
-                        vars.push(None);
-                    } else if let Some(val) = params.get(v) {
-                        vars.push(Some(*val));
-                    } else if v == "pi" {
-                        vars.push(Some(std::f64::consts::PI));
-                    } else {
-                        return Err(UserError::field(
-                            file,
-                            &field,
-                            format!(
-                                "\"{text}\" uses `{v}`, which is neither x nor a parameter of \
-                                 [potential]; define it there, e.g. {v} = 1.0"
-                            ),
-                        ));
-                    }
-                }
-                entries.push(Entry { expr, vars });
-            }
-        }
+        let entries = parse_entries(file, "U", rows, d, params)?;
+        let entries_imag = rows_imag
+            .map(|r| parse_entries(file, "U_imag", r, d, params))
+            .transpose()?;
         let mut pot = ExprPotential {
             d,
             entries,
+            entries_imag,
             period,
             symmetric: false,
         };
@@ -113,36 +75,121 @@ impl ExprPotential {
         let span = period.unwrap_or(20.0);
         let x0 = if period.is_some() { 0.0 } else { -10.0 };
         let mut sym = true;
+        let mut imag_zero = true;
         for k in 0..=256 {
             let x = x0 + span * k as f64 / 256.0;
-            for i in 0..d {
-                for j in 0..d {
-                    let v = pot.entry(i, j, x);
-                    if !v.is_finite() {
-                        return Err(UserError::field(
-                            file,
-                            &format!("potential.U[{}][{}]", i + 1, j + 1),
-                            format!("the expression is not finite at x = {x} (value {v})"),
-                        ));
-                    }
-                    if j > i {
-                        let w = pot.entry(j, i, x);
-                        if (v - w).abs() > 1e-14 * (v.abs() + w.abs()) {
-                            sym = false;
+            for (key, imag) in [("U", false), ("U_imag", true)] {
+                if imag && pot.entries_imag.is_none() {
+                    continue;
+                }
+                for i in 0..d {
+                    for j in 0..d {
+                        let v = pot.entry(imag, i, j, x);
+                        if !v.is_finite() {
+                            return Err(UserError::field(
+                                file,
+                                &format!("potential.{key}[{}][{}]", i + 1, j + 1),
+                                format!("the expression is not finite at x = {x} (value {v})"),
+                            ));
+                        }
+                        if imag && v != 0.0 {
+                            imag_zero = false;
+                        }
+                        if j > i {
+                            let w = pot.entry(imag, j, i, x);
+                            if (v - w).abs() > 1e-14 * (v.abs() + w.abs()) {
+                                sym = false;
+                            }
                         }
                     }
                 }
             }
         }
         pot.symmetric = sym;
+        if imag_zero {
+            pot.entries_imag = None;
+        }
         Ok(pot)
     }
 
-    fn entry(&self, i: usize, j: usize, x: f64) -> f64 {
-        let e = &self.entries[i * self.d + j];
+    fn entry(&self, imag: bool, i: usize, j: usize, x: f64) -> f64 {
+        let entries = if imag {
+            match &self.entries_imag {
+                Some(e) => e,
+                None => return 0.0,
+            }
+        } else {
+            &self.entries
+        };
+        let e = &entries[i * self.d + j];
         let vals: Vec<f64> = e.vars.iter().map(|v| v.unwrap_or(x)).collect();
         e.expr.eval(&vals).unwrap_or(f64::NAN)
     }
+}
+
+/// Parse the d×d expressions of `U` or `U_imag`.
+fn parse_entries(
+    file: &Path,
+    key: &str,
+    rows: &[Vec<String>],
+    d: usize,
+    params: &BTreeMap<String, f64>,
+) -> Result<Vec<Entry>, UserError> {
+    if rows.is_empty() {
+        return Err(UserError::field(
+            file,
+            &format!("potential.{key}"),
+            format!("{key} is empty; write it as an array of rows"),
+        ));
+    }
+    if rows.len() != d {
+        return Err(UserError::field(
+            file,
+            &format!("potential.{key}"),
+            format!("{key} has {} rows but U has {d}", rows.len()),
+        ));
+    }
+    let mut entries = Vec::new();
+    for (i, r) in rows.iter().enumerate() {
+        if r.len() != d {
+            return Err(UserError::field(
+                file,
+                &format!("potential.{key}"),
+                format!(
+                    "{key} must be square: it has {d} rows but row {} has {} entries",
+                    i + 1,
+                    r.len()
+                ),
+            ));
+        }
+        for (j, text) in r.iter().enumerate() {
+            let field = format!("potential.{key}[{}][{}]", i + 1, j + 1);
+            let expr = exmex::parse::<f64>(&fix_unary_minus(text)).map_err(|e| {
+                UserError::field(file, &field, format!("\"{text}\" does not parse: {e}"))
+            })?;
+            let mut vars = Vec::new();
+            for v in expr.var_names() {
+                if v == "x" {
+                    vars.push(None);
+                } else if let Some(val) = params.get(v) {
+                    vars.push(Some(*val));
+                } else if v == "pi" {
+                    vars.push(Some(std::f64::consts::PI));
+                } else {
+                    return Err(UserError::field(
+                        file,
+                        &field,
+                        format!(
+                            "\"{text}\" uses `{v}`, which is neither x nor a parameter of \
+                             [potential]; define it there, e.g. {v} = 1.0"
+                        ),
+                    ));
+                }
+            }
+            entries.push(Entry { expr, vars });
+        }
+    }
+    Ok(entries)
 }
 
 impl Potential for ExprPotential {
@@ -152,7 +199,7 @@ impl Potential for ExprPotential {
     fn eval_into(&self, x: f64, out: &mut CMat) {
         for i in 0..self.d {
             for j in 0..self.d {
-                out[(i, j)] = Complex64::new(self.entry(i, j, x), 0.0);
+                out[(i, j)] = Complex64::new(self.entry(false, i, j, x), self.entry(true, i, j, x));
             }
         }
     }
@@ -160,7 +207,7 @@ impl Potential for ExprPotential {
         self.period
     }
     fn is_real(&self) -> bool {
-        true
+        self.entries_imag.is_none()
     }
     fn is_symmetric(&self) -> bool {
         self.symmetric

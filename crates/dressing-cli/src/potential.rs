@@ -18,6 +18,12 @@
 //! period = "pi"
 //! a = 1.5
 //! ```
+//! ```toml
+//! [potential]                  # a complex potential: U + i U_imag (here e^{ix})
+//! U = [["cos(x)"]]
+//! U_imag = [["sin(x)"]]
+//! period = "2*pi"
+//! ```
 
 use crate::error::UserError;
 use crate::expr::ExprPotential;
@@ -106,6 +112,52 @@ fn named_params(
         }
     }
     Ok(out)
+}
+
+/// The array of rows of expression strings (or numbers) under `key` (`U`, or `U_imag` for
+/// the imaginary parts), if present.
+fn expression_rows(
+    file: &Path,
+    t: &toml::Table,
+    key: &str,
+) -> Result<Option<Vec<Vec<String>>>, UserError> {
+    let Some(u) = t.get(key) else {
+        return Ok(None);
+    };
+    let rows = u.as_array().ok_or_else(|| {
+        UserError::field(
+            file,
+            &format!("potential.{key}"),
+            "must be an array of rows",
+        )
+    })?;
+    rows.iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r.as_array()
+                .ok_or_else(|| {
+                    UserError::field(
+                        file,
+                        &format!("potential.{key}[{}]", i + 1),
+                        "must be an array",
+                    )
+                })?
+                .iter()
+                .enumerate()
+                .map(|(j, e)| match e {
+                    toml::Value::String(s) => Ok(s.clone()),
+                    toml::Value::Integer(v) => Ok(v.to_string()),
+                    toml::Value::Float(v) => Ok(format!("{v:e}")),
+                    _ => Err(UserError::field(
+                        file,
+                        &format!("potential.{key}[{}][{}]", i + 1, j + 1),
+                        "must be an expression string or a number",
+                    )),
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Some)
 }
 
 /// Read `[potential.table]`: `x_start`, `step`, optional `periodic = true`, and `U` as a list of
@@ -252,52 +304,17 @@ pub fn load(file: &Path, t: &toml::Table) -> Result<PotentialSpec, UserError> {
             )),
         };
     }
-    let u = t.get("U").ok_or_else(|| {
+    let rows = expression_rows(file, t, "U")?.ok_or_else(|| {
         UserError::field(
             file,
             "potential.U",
             "give either name = \"...\" or U as an array of rows of expressions in x",
         )
     })?;
-    let rows: Vec<Vec<String>> = match u.as_array() {
-        Some(rows) => rows
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                r.as_array()
-                    .ok_or_else(|| {
-                        UserError::field(
-                            file,
-                            &format!("potential.U[{}]", i + 1),
-                            "must be an array",
-                        )
-                    })?
-                    .iter()
-                    .enumerate()
-                    .map(|(j, e)| match e {
-                        toml::Value::String(s) => Ok(s.clone()),
-                        toml::Value::Integer(v) => Ok(v.to_string()),
-                        toml::Value::Float(v) => Ok(format!("{v:e}")),
-                        _ => Err(UserError::field(
-                            file,
-                            &format!("potential.U[{}][{}]", i + 1, j + 1),
-                            "must be an expression string or a number",
-                        )),
-                    })
-                    .collect::<Result<Vec<_>, _>>()
-            })
-            .collect::<Result<Vec<_>, _>>()?,
-        None => {
-            return Err(UserError::field(
-                file,
-                "potential.U",
-                "must be an array of rows",
-            ))
-        }
-    };
+    let rows_imag = expression_rows(file, t, "U_imag")?;
     let mut params = BTreeMap::new();
     for (k, v) in t {
-        if k == "U" || k == "period" {
+        if k == "U" || k == "U_imag" || k == "period" {
             continue;
         }
         params.insert(
@@ -306,8 +323,8 @@ pub fn load(file: &Path, t: &toml::Table) -> Result<PotentialSpec, UserError> {
                 UserError::field(
                     file,
                     &format!("potential.{k}"),
-                    "unknown key: besides U and period, the keys of [potential] are numeric \
-                 parameters of the expressions",
+                    "unknown key: besides U, U_imag and period, the keys of [potential] are \
+                 numeric parameters of the expressions",
                 )
             })?,
         );
@@ -315,12 +332,12 @@ pub fn load(file: &Path, t: &toml::Table) -> Result<PotentialSpec, UserError> {
     let period = match t.get("period") {
         None => None,
         Some(toml::Value::String(s)) => {
-            let e = ExprPotential::parse(file, &[vec![s.clone()]], &params, None).map_err(|e| {
-                UserError {
+            let e = ExprPotential::parse(file, &[vec![s.clone()]], None, &params, None).map_err(
+                |e| UserError {
                     field: Some("potential.period".into()),
                     ..e
-                }
-            })?;
+                },
+            )?;
             Some(e.eval(0.0)[(0, 0)].re)
         }
         Some(v) => Some(number(file, "period", v)?),
@@ -334,11 +351,12 @@ pub fn load(file: &Path, t: &toml::Table) -> Result<PotentialSpec, UserError> {
             ));
         }
     }
-    let pot = ExprPotential::parse(file, &rows, &params, period)?;
+    let pot = ExprPotential::parse(file, &rows, rows_imag.as_deref(), &params, period)?;
     let d = pot.dim();
+    let kind = if pot.is_real() { "" } else { "complex " };
     Ok(PotentialSpec {
         description: format!(
-            "user-written {d}×{d} potential{}",
+            "user-written {kind}{d}×{d} potential{}",
             period.map(|p| format!(", period {p}")).unwrap_or_default()
         ),
         potential: Arc::new(pot),

@@ -372,10 +372,19 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
             text += "points:\n";
             for &l in pts {
                 let p = run.mono.analyse(l).map_err(|e| UserError::file(file, e))?;
+                let taus: Vec<String> = p
+                    .multipliers
+                    .iter()
+                    .map(|z| {
+                        let sign = if z.im < 0.0 { '-' } else { '+' };
+                        format!("{:.12} {sign} {:.12}i", z.re, z.im.abs())
+                    })
+                    .collect();
                 text += &format!(
-                    "  λ = {l}: multiplicity {} ({})\n",
+                    "  λ = {l}: multiplicity {} ({})\n    multipliers {}\n",
                     p.multiplicity,
-                    p.method.name()
+                    p.method.name(),
+                    taus.join(", ")
                 );
                 arr.push(json!({
                     "lambda": json_num(l),

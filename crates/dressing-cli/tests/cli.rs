@@ -478,6 +478,56 @@ fn spectrum_at_points_reports_multipliers() {
     }
 }
 
+/// A complex potential with only positive Fourier modes, U = e^{ix} + ½e^{3ix} (U + i U_imag):
+/// its Floquet solutions are e^{±i√λ x} times power series in e^{ix}, so the multipliers are
+/// those of the free operator, e^{±2πi√λ} (Gasymov's theorem). Magnus 6 converged to 1e-13:
+/// 1e-10 is ample.
+#[test]
+fn complex_potential_has_the_free_multipliers() {
+    let text = r#"
+[potential]
+U = [["cos(x) + 0.5*cos(3*x)"]]
+U_imag = [["sin(x) + 0.5*sin(3*x)"]]
+period = "2*pi"
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "u.toml", text);
+    let v = spectrum_json(&p, &["--at", "0.3,2,-0.5"]);
+    assert!(v["potential"].as_str().unwrap().contains("complex"));
+    for pt in v["points"].as_array().unwrap() {
+        let l = pt["lambda"].as_f64().unwrap();
+        let root = num_complex::Complex64::new(l, 0.0).sqrt();
+        let exact = [
+            (root * num_complex::Complex64::new(0.0, 2.0 * std::f64::consts::PI)).exp(),
+            (root * num_complex::Complex64::new(0.0, -2.0 * std::f64::consts::PI)).exp(),
+        ];
+        for t in pt["multipliers"].as_array().unwrap() {
+            let t = num_complex::Complex64::new(t[0].as_f64().unwrap(), t[1].as_f64().unwrap());
+            let err = exact
+                .iter()
+                .map(|e| (t - e).norm() / e.norm().max(1.0))
+                .fold(f64::INFINITY, f64::min);
+            assert!(err < 1e-10, "λ = {l}: {t} vs {exact:?}");
+        }
+        assert_eq!(pt["multiplicity"], if l > 0.0 { 2 } else { 0 });
+        assert!(pt["multiplicity_method"]
+            .as_str()
+            .unwrap()
+            .contains("threshold"));
+    }
+    // a band structure needs a self-adjoint potential
+    let (st, _, err) = simulate_text_cmd("spectrum", text, &["--lambda", "0:3"]);
+    assert_user_error(st, &err, &["self-adjoint"]);
+    // U_imag must match U
+    let bad =
+        "[potential]\nU = [[\"cos(x)\"]]\nU_imag = [[\"1\", \"2\"], [\"3\", \"4\"]]\nperiod = 1\n";
+    let (st, _, err) = simulate_text_cmd("spectrum", bad, &["--at", "1"]);
+    assert_user_error(st, &err, &["potential.U_imag", "2 rows but U has 1"]);
+    let bad = "[potential]\nU = [[\"cos(x)\"]]\nU_imag = [[\"1/(x-x)\"]]\nperiod = 1\n";
+    let (st, _, err) = simulate_text_cmd("spectrum", bad, &["--at", "1"]);
+    assert_user_error(st, &err, &["potential.U_imag[1][1]", "not finite"]);
+}
+
 #[test]
 fn spectrum_check_of_the_2d_top_agrees() {
     let v = spectrum_json(
