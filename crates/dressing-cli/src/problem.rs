@@ -120,6 +120,8 @@ pub struct RawIntegrate {
     pub step: Option<f64>,
     /// Spacing of output points.
     pub output_step: Option<f64>,
+    /// Continue a chain past real poles (as `--past-poles`).
+    pub past_poles: Option<bool>,
 }
 
 /// The whole file.

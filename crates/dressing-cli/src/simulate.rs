@@ -3,8 +3,9 @@
 use crate::error::UserError;
 use crate::load::{self, System};
 use crate::output::{csv_num, json_num, write_atomic};
+use dressing::painleve::Continuation;
 use dressing::splitting::{ChainIsospectral, IsospectralOrder, SplittingOrder, TopSplitting};
-use dressing::trajectory::{run, run_stepper, Method, RunSpec, Trajectory};
+use dressing::trajectory::{run, run_past_poles, run_stepper, Method, RunSpec, Trajectory};
 use num_complex::Complex64;
 use serde_json::json;
 use std::path::PathBuf;
@@ -42,6 +43,11 @@ pub struct SimulateArgs {
     /// Spacing of output points [default: (x_end - x_start)/100].
     #[arg(long)]
     pub dx: Option<f64>,
+    /// Continue a [chain] past real poles (α ≠ 0, Painlevé reductions) by semicircular
+    /// detours in the complex x-plane, instead of stopping at the first one (dop853, forward
+    /// runs only).
+    #[arg(long)]
+    pub past_poles: bool,
 }
 
 fn spec_from(args: &SimulateArgs, prob: &load::Problem) -> Result<RunSpec, UserError> {
@@ -132,6 +138,22 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
     let prob = load::load(&args.problem)?;
     let spec = spec_from(args, &prob)?;
     let t0 = Instant::now();
+    let mut continuation: Option<Continuation> = None;
+    let past_poles = args.past_poles || prob.integrate.past_poles.unwrap_or(false);
+    if past_poles {
+        if !matches!(prob.system, System::Chain(..)) {
+            return Err(past_poles_error(
+                args,
+                "applies to a period-one [chain] (its α ≠ 0 solutions are meromorphic)",
+            ));
+        }
+        if !matches!(spec.method, Method::Dop853 { .. }) || spec.x_end <= spec.x_start {
+            return Err(past_poles_error(
+                args,
+                "integrates with dop853 from x_start forward to x_end > x_start",
+            ));
+        }
+    }
     let (traj, kind, dim, complex) = match prob.system.clone() {
         System::Chain(ch, s) if matches!(spec.method, Method::Isospectral { .. }) => {
             let Method::Isospectral { order, .. } = spec.method else {
@@ -182,6 +204,16 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
                  methods (isospectral4/8) to a [chain] with alpha = 0",
             ));
         }
+        System::Chain(mut ch, s) if past_poles => {
+            let y0 = s.pack();
+            let complex =
+                is_complex_chain(&ch.c().iter().copied().collect::<Vec<_>>(), ch.alpha(), &y0);
+            let d = ch.dim();
+            let (traj, cont) = run_past_poles(&mut ch, &y0, &spec)
+                .map_err(|e| UserError::file(&args.problem, e))?;
+            continuation = Some(cont);
+            (traj, "chain (fbtop)", d, complex)
+        }
         System::Chain(mut ch, s) => {
             let y0 = s.pack();
             let complex =
@@ -225,6 +257,18 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
     let summary = if args.json {
         let mut v = summary_json(&traj, kind, dim, &spec, complex, elapsed, args);
         v["title"] = json!(prob.title);
+        if let Some(c) = &continuation {
+            v["poles"] = json!(c
+                .poles
+                .iter()
+                .map(
+                    |p| json!({"x": json_num(p.pole), "order": json_num(p.order),
+                                "detour_center": json_num(p.center),
+                                "radius": json_num(p.radius),
+                                "detour": if p.upper { "upper" } else { "lower" }})
+                )
+                .collect::<Vec<_>>());
+        }
         serde_json::to_string(&v).expect("JSON of plain values") + "\n"
     } else {
         let head = prob
@@ -232,9 +276,36 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
             .as_ref()
             .map(|t| format!("{t}\n"))
             .unwrap_or_default();
-        head + &summary_text(&traj, kind, dim, &spec, complex, elapsed, args)
+        let mut text = head + &summary_text(&traj, kind, dim, &spec, complex, elapsed, args);
+        if let Some(c) = &continuation {
+            text += &format!(
+                "poles crossed by semicircular detours in the complex x-plane: {}\n",
+                c.poles.len()
+            );
+            for p in &c.poles {
+                text += &format!(
+                    "  pole at x ≈ {:.6} (order ≈ {:.2}, from the growth before it): detour of \
+                     radius {} about {:.6}, {} half-plane\n",
+                    p.pole,
+                    p.order,
+                    p.radius,
+                    p.center,
+                    if p.upper { "upper" } else { "lower" }
+                );
+            }
+        }
+        text
     };
-    if let Some(e) = &traj.stop {
+    // a continuation that failed on the way: report it like an early stop
+    let stop_message = match (
+        &traj.stop,
+        continuation.as_ref().and_then(|c| c.stop.as_ref()),
+    ) {
+        (Some(e), _) => Some(e.to_string()),
+        (None, Some(e)) => Some(e.to_string()),
+        _ => None,
+    };
+    if let Some(e) = stop_message {
         let kept = match &args.out {
             Some(p) => format!(
                 "The {} output points computed before that were written to {}.",
@@ -255,6 +326,19 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
         });
     }
     Ok(summary)
+}
+
+/// An error about continuing past poles, named after where it was asked for.
+fn past_poles_error(args: &SimulateArgs, what: &str) -> UserError {
+    if args.past_poles {
+        UserError::usage(format!("--past-poles {what}"))
+    } else {
+        UserError::field(
+            &args.problem,
+            "integrate.past_poles",
+            format!("continuing past poles {what}"),
+        )
+    }
 }
 
 /// An error about the integration method (from the command line or the file).
@@ -358,7 +442,7 @@ fn summary_json(
         "status": if traj.stop.is_some() { "stopped" } else { "completed" },
         "stop_reason": traj.stop.as_ref().map(|e| e.to_string()),
         "steps": traj.stats.steps,
-        "rhs_evaluations": traj.stats.rhs_evals,
+        "rhs_evaluations": (traj.stats.rhs_evals > 0).then_some(traj.stats.rhs_evals),
         "rejected_steps": traj.stats.rejected,
         "output_points": traj.xs.len(),
         "output": args.out.as_ref().map(|p| p.display().to_string()),
@@ -369,6 +453,9 @@ fn summary_json(
             "final": nums(invariant_values(traj.final_invariants(), complex)),
             "max_rel_drift": nums(
                 traj.max_drift_each.iter().flat_map(|d| if complex { vec![*d, *d] } else { vec![*d] }).collect()
+            ),
+            "max_drift_vs_terms": nums(
+                traj.max_drift_vs_terms_each.iter().flat_map(|d| if complex { vec![*d, *d] } else { vec![*d] }).collect()
             ),
         },
         "max_rel_drift": json_num(traj.max_rel_drift()),
@@ -396,8 +483,14 @@ fn summary_text(
 ) -> String {
     let mut s = String::new();
     s += &format!("{kind}, d = {dim}, {}\n", method_name(spec));
+    // (a continuation past poles does not count right-hand sides)
+    let rhs = if traj.stats.rhs_evals > 0 {
+        format!(", {} right-hand sides", traj.stats.rhs_evals)
+    } else {
+        String::new()
+    };
     s += &format!(
-        "x from {} to {}{}: {} steps, {} right-hand sides, {:.3} s\n",
+        "x from {} to {}{}: {} steps{rhs}, {:.3} s\n",
         spec.x_start,
         traj.x_reached,
         if traj.stop.is_some() {
@@ -406,7 +499,6 @@ fn summary_text(
             ""
         },
         traj.stats.steps,
-        traj.stats.rhs_evals,
         elapsed
     );
     if let Some(p) = &args.out {
@@ -427,21 +519,27 @@ fn summary_text(
         .unwrap_or(9)
         .max(9);
     s += &format!(
-        "{:<w$}  {:>22}  {:>22}  {:>9}\n",
-        "invariant", "initial", "final", "max drift"
+        "{:<w$}  {:>22}  {:>22}  {:>9}  {:>9}\n",
+        "invariant", "initial", "final", "max drift", "vs terms"
     );
     for (k, n) in names.iter().enumerate() {
-        let drift = traj.max_drift_each[if complex { k / 2 } else { k }];
+        let i = if complex { k / 2 } else { k };
         s += &format!(
-            "{n:<w$}  {:>22}  {:>22}  {:>9.2e}\n",
+            "{n:<w$}  {:>22}  {:>22}  {:>9.2e}  {:>9.2e}\n",
             fmt_num(a[k]),
             fmt_num(b[k]),
-            drift
+            traj.max_drift_each[i],
+            traj.max_drift_vs_terms_each[i]
         );
     }
     s += &format!(
-        "largest relative drift of any invariant: {:.2e}\n",
-        traj.max_rel_drift()
+        "largest relative drift of any invariant: {:.2e} (relative to the size of its terms: \
+         {:.2e})\n",
+        traj.max_rel_drift(),
+        traj.max_drift_vs_terms_each
+            .iter()
+            .cloned()
+            .fold(0.0, f64::max)
     );
     s
 }

@@ -19,6 +19,18 @@ fn run(args: &[&str]) -> Output {
         .expect("run dressing")
 }
 
+/// Run and require exit status 0 (showing stderr otherwise).
+fn run_ok(args: &[&str]) -> Output {
+    let o = run(args);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -100,9 +112,23 @@ fn every_example_runs_and_keeps_its_invariants() {
             names.len(),
             v["invariants"]["final"].as_array().unwrap().len()
         );
-        let drift = v["max_rel_drift"].as_f64().unwrap();
         // DOP853 at rtol 1e-12 over these short runs: the drift is a few hundred times the
-        // tolerance at most (global error grows with the number of steps)
+        // tolerance at most (global error grows with the number of steps). Past poles the
+        // terms of det B grow ~1e6 times its value, so there the drift is measured against
+        // the size of the terms
+        let drift = if std::fs::read_to_string(&p)
+            .unwrap()
+            .contains("past_poles = true")
+        {
+            v["invariants"]["max_drift_vs_terms"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|d| d.as_f64().unwrap())
+                .fold(0.0, f64::max)
+        } else {
+            v["max_rel_drift"].as_f64().unwrap()
+        };
         assert!(drift < 1e-8, "{}: drift {drift}", p.display());
         let text = std::fs::read_to_string(&csv).unwrap();
         let mut lines = text.lines();
@@ -116,6 +142,88 @@ fn every_example_runs_and_keeps_its_invariants() {
         }
     }
     assert!(n >= 6, "examples found: {n}");
+}
+
+/// `--past-poles` on the blow-up problem of `tests/data/pole.py` (mpmath reference pole):
+/// the pole located from the growth before it to 1e-5 (measured 1.3e-6; the two-point fit
+/// neglects the regular part of the solution), order 2, the run completed to x_end with
+/// the invariants kept to 1e-11 of the size of their terms, and before the detour the same
+/// output rows as a plain run (the same DOP853 steps).
+#[test]
+fn simulate_past_poles_crosses_the_reference_pole() {
+    let data = root().join("crates/dressing-cli/tests/data");
+    let problem = data.join("pole.toml");
+    let pole: f64 = std::fs::read_to_string(data.join("pole_x.txt"))
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("past.csv");
+    let plain_csv = tmp.path().join("plain.csv");
+    let o = run_ok(&[
+        "simulate",
+        problem.to_str().unwrap(),
+        "--past-poles",
+        "--json",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["status"], "completed");
+    assert_eq!(v["x_reached"].as_f64().unwrap(), 4.0);
+    let poles = v["poles"].as_array().unwrap();
+    assert_eq!(poles.len(), 1);
+    let x = poles[0]["x"].as_f64().unwrap();
+    assert!((x - pole).abs() < 1e-5, "pole {x} vs reference {pole}");
+    assert!((poles[0]["order"].as_f64().unwrap() - 2.0).abs() < 0.05);
+    for d in v["invariants"]["max_drift_vs_terms"].as_array().unwrap() {
+        assert!(d.as_f64().unwrap() < 1e-11, "{d}");
+    }
+    // the plain run stops at the pole (exit 2) and keeps its rows
+    let o = run(&[
+        "simulate",
+        problem.to_str().unwrap(),
+        "--out",
+        plain_csv.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let rows = |p: &Path| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect()
+    };
+    let (a, b) = (rows(&csv), rows(&plain_csv));
+    let radius = poles[0]["radius"].as_f64().unwrap();
+    let center = poles[0]["detour_center"].as_f64().unwrap();
+    let before: Vec<_> = a.iter().filter(|r| r[0] < center - radius).collect();
+    assert!(before.len() > 50);
+    for (ra, rb) in before.iter().zip(&b) {
+        assert_eq!(ra[0], rb[0]);
+        for (u, w) in ra.iter().zip(rb) {
+            assert!(
+                (u - w).abs() <= 1e-12 * (1.0 + w.abs()),
+                "x = {}: {u} vs {w}",
+                ra[0]
+            );
+        }
+    }
+    // no output row inside the detour
+    assert!(a.iter().all(|r| (r[0] - center).abs() >= radius));
+}
+
+#[test]
+fn past_poles_needs_a_chain_and_dop853() {
+    let (st, _, err) = simulate_text(CHAIN_OK, &["--past-poles", "--method", "rk4"]);
+    assert_user_error(st, &err, &["--past-poles", "dop853"]);
+    let top = std::fs::read_to_string(root().join("examples/top-3d.toml")).unwrap();
+    let (st, _, err) = simulate_text(&top, &["--past-poles"]);
+    assert_user_error(st, &err, &["--past-poles", "[chain]"]);
+    let (st, _, err) = simulate_text(&format!("{top}past_poles = true\n"), &[]);
+    assert_user_error(st, &err, &["integrate.past_poles", "[chain]"]);
 }
 
 #[test]
@@ -397,13 +505,7 @@ fn rk4_runs_and_matches_dop853() {
 fn spectrum_json(path: &Path, extra: &[&str]) -> serde_json::Value {
     let mut a = vec!["spectrum", path.to_str().unwrap(), "--json"];
     a.extend_from_slice(extra);
-    let o = run(&a);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let o = run_ok(&a);
     serde_json::from_slice(&o.stdout).unwrap()
 }
 

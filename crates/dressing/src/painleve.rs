@@ -664,6 +664,12 @@ pub struct PoleCrossing {
     pub center: f64,
     /// `‖S‖∞/‖S'‖∞` at the stop: the distance to a pole of order m is about m times this.
     pub distance_estimate: f64,
+    /// The pole's position, from the growth of `|S|` on the real line before the stop: with
+    /// `|S|² ≈ c (p − x)^{−2m}` the logarithmic derivative is `g = 2m/(p − x)`, and `g` at two
+    /// points gives m and p (see [`pole_from_growth`]).
+    pub pole: f64,
+    /// The order m of the pole from the same fit (close to an integer for a genuine pole).
+    pub order: f64,
     /// The detour's radius.
     pub radius: f64,
     /// Whether the detour went through the upper half-plane (else the lower one, tried when
@@ -686,6 +692,46 @@ pub struct Continuation {
     pub poles: Vec<PoleCrossing>,
     /// The real stretches integrated, as dense solutions (between the detours).
     pub segments: Vec<DenseSolution>,
+    /// Why the run stopped before `x_end`, if it did ([`continue_past_poles_partial`]);
+    /// everything above is what was computed until then.
+    pub stop: Option<PainleveError>,
+}
+
+/// Position and order of a pole just beyond `x2` (the end of the real stretch `dense`), from
+/// the logarithmic derivative `g(x) = (|S|²)'/|S|² = 2 S·S'/|S|²` at `x1 = x2 − dist/2` and
+/// `x2`: for `|S|² ≈ c (p − x)^{−2m}`, `p − x = 2m/g`, so `m = (x2 − x1)/(2(1/g1 − 1/g2))` and
+/// `p = x2 + 2m/g2`. Returns `(x2 + dist, 1)` (a simple pole at the distance estimate) when
+/// the fit is not usable.
+pub fn pole_from_growth(
+    chain: &mut Chain,
+    dense: &DenseSolution,
+    x2: f64,
+    dist: f64,
+) -> (f64, f64) {
+    let n = chain.dim_packed();
+    let (a, _) = dense.x_range();
+    let x1 = (x2 - 0.5 * dist).max(a);
+    let mut y = vec![0.0; n];
+    let mut dy = vec![0.0; n];
+    let mut g = |x: f64| -> Option<f64> {
+        dense.eval(x, &mut y)?;
+        chain.rhs(x, &y, &mut dy);
+        let nn: f64 = y.iter().map(|v| v * v).sum();
+        let sd: f64 = y.iter().zip(&dy).map(|(u, v)| u * v).sum();
+        let g = 2.0 * sd / nn;
+        (g.is_finite() && g > 0.0).then_some(g)
+    };
+    let fallback = (x2 + dist, 1.0);
+    let (Some(g1), Some(g2)) = (g(x1), g(x2)) else {
+        return fallback;
+    };
+    let m = (x2 - x1) / (2.0 * (1.0 / g1 - 1.0 / g2));
+    let p = x2 + 2.0 * m / g2;
+    if m.is_finite() && m > 0.0 && p.is_finite() && p >= x2 {
+        (p, m)
+    } else {
+        fallback
+    }
 }
 
 /// Integrates (fbtop) from `x0` to `x_end > x0` along the real line, continuing past real
@@ -695,6 +741,24 @@ pub struct Continuation {
 /// obtained is the analytic continuation along that path (for meromorphic solutions, such as
 /// the Painlevé ones, it does not depend on the side of the detour).
 pub fn continue_past_poles(
+    chain: &mut Chain,
+    state: &ChainState,
+    x0: f64,
+    x_end: f64,
+    opts: &ContinuationOptions,
+) -> Result<Continuation, PainleveError> {
+    let mut c = continue_past_poles_partial(chain, state, x0, x_end, opts)?;
+    match c.stop.take() {
+        Some(e) => Err(e),
+        None => Ok(c),
+    }
+}
+
+/// [`continue_past_poles`] keeping what was computed when the run fails on the way (a
+/// detour that fails on both sides, too many poles, an integrator error that is not a
+/// pole): the result then has [`Continuation::stop`] set, with the poles crossed and the
+/// real stretches integrated until then. Invalid input is still an error.
+pub fn continue_past_poles_partial(
     chain: &mut Chain,
     state: &ChainState,
     x0: f64,
@@ -724,6 +788,29 @@ pub fn continue_past_poles(
     // mere growth continues it.
     let mut dense = DenseSolution::new();
     let mut stretch_start = x0;
+    // a failure on the way: return what was computed, with the reason
+    macro_rules! stop {
+        ($e:expr) => {{
+            let e = $e;
+            let (mut end_x, mut end) = (x, s.clone());
+            if dense.n_steps() > 0 {
+                let (_, b) = dense.x_range();
+                let mut y = vec![0.0; n];
+                if dense.eval(b, &mut y).is_some() {
+                    end_x = b;
+                    end = ChainState::unpack(d, &y);
+                }
+                segments.push(std::mem::take(&mut dense));
+            }
+            return Ok(Continuation {
+                x: end_x,
+                end,
+                poles,
+                segments,
+                stop: Some(e),
+            });
+        }};
+    }
     loop {
         let y0 = s.pack();
         ode.blowup_norm = opts.detect_norm * max_norm(&y0).max(1.0);
@@ -739,13 +826,16 @@ pub fn continue_past_poles(
                     end: ChainState::unpack(d, &out.y),
                     poles,
                     segments,
+                    stop: None,
                 });
             }
             Err(e) => e,
         };
-        let p = pole_from_error(&err).ok_or_else(|| PainleveError::Ode(err.clone()))?;
+        let Some(p) = pole_from_error(&err) else {
+            stop!(PainleveError::Ode(err))
+        };
         if dense.n_steps() == 0 {
-            return Err(PainleveError::Ode(err));
+            stop!(PainleveError::Ode(err))
         }
         let (_, seg_end) = dense.x_range();
         // Is it a pole? The distance to a pole of order m is about m‖S‖/‖S'‖; mere fast
@@ -755,20 +845,21 @@ pub fn continue_past_poles(
         dense.eval(seg_end, &mut y_end);
         chain.rhs(seg_end, &y_end, &mut dy_end);
         let dist = max_norm(&y_end) / max_norm(&dy_end);
+        let (pole_est, order_est) = pole_from_growth(chain, &dense, seg_end, dist);
         if matches!(err, OdeError::BlowUp { .. }) && dist > opts.pole_distance {
             restarts += 1;
             if restarts > 1000 {
-                return Err(PainleveError::Ode(err));
+                stop!(PainleveError::Ode(err))
             }
             x = seg_end;
             s = ChainState::unpack(d, &y_end);
             continue;
         }
         if poles.len() >= opts.max_poles {
-            return Err(PainleveError::InvalidInput(format!(
+            stop!(PainleveError::InvalidInput(format!(
                 "more than {} poles before x_end",
                 opts.max_poles
-            )));
+            )))
         }
         let mut rho = opts.radius;
         let mut last = err.clone();
@@ -785,7 +876,7 @@ pub fn continue_past_poles(
                                 break;
                             }
                             Err(PainleveError::Ode(e)) => last = e,
-                            Err(e) => return Err(e),
+                            Err(e) => stop!(e),
                         }
                     }
                     if done.is_some() {
@@ -795,10 +886,12 @@ pub fn continue_past_poles(
             }
             rho /= 2.0;
         }
-        let (rho, side, before, after) = done.ok_or(PainleveError::DetourFailed {
-            pole: p,
-            source: last,
-        })?;
+        let Some((rho, side, before, after)) = done else {
+            stop!(PainleveError::DetourFailed {
+                pole: p,
+                source: last,
+            })
+        };
         segments.push(std::mem::take(&mut dense));
         x = p + rho;
         stretch_start = x;
@@ -807,6 +900,8 @@ pub fn continue_past_poles(
             x_stop: p,
             center: p,
             distance_estimate: dist,
+            pole: pole_est,
+            order: order_est,
             radius: rho,
             upper: side > 0.0,
             before,
@@ -818,6 +913,7 @@ pub fn continue_past_poles(
                 end: s,
                 poles,
                 segments,
+                stop: None,
             });
         }
     }

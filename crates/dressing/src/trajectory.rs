@@ -211,6 +211,11 @@ pub struct Trajectory {
     pub invariants: Vec<Vec<Complex64>>,
     /// Largest relative change of each invariant over the output points.
     pub max_drift_each: Vec<f64>,
+    /// Largest change of each invariant relative to the size of the terms forming it at the
+    /// point, `|I(x) − I(x₀)| / max(|I(x₀)|, scale(x₀), scale(x))`: what an integrator's
+    /// error is judged by where the state grows (near a pole the terms of det B are large
+    /// and its value loses digits by cancellation, however accurate the state).
+    pub max_drift_vs_terms_each: Vec<f64>,
     /// The last accepted x and state (equal to the last output point unless stopped).
     pub x_reached: f64,
     /// Why the run stopped early, if it did.
@@ -231,10 +236,41 @@ impl Trajectory {
             states: Vec::new(),
             invariants: Vec::new(),
             max_drift_each: vec![0.0; n_inv],
+            max_drift_vs_terms_each: vec![0.0; n_inv],
             x_reached: x0,
             stop: None,
             stats: RunStats::default(),
         }
+    }
+
+    /// Update the largest drifts with the invariants at one point (a NaN drift is kept, so
+    /// that a non-finite state shows).
+    fn track_drift(&mut self, inv: &[Invariant]) {
+        for (k, (i0, v)) in self.initial.iter().zip(inv).enumerate() {
+            let drift = i0.rel_change(v.value);
+            if drift > self.max_drift_each[k] || drift.is_nan() {
+                self.max_drift_each[k] = drift;
+            }
+            let size = i0.value.norm().max(i0.scale).max(v.scale);
+            let vs_terms = (v.value - i0.value).norm() / size.max(f64::MIN_POSITIVE);
+            if vs_terms > self.max_drift_vs_terms_each[k] || vs_terms.is_nan() {
+                self.max_drift_vs_terms_each[k] = vs_terms;
+            }
+        }
+    }
+
+    /// Append the last state reached by a run that stopped early, unless it is already the
+    /// last output point.
+    fn push_last<D: Dynamics>(&mut self, sys: &D, x: f64, y: Vec<f64>) {
+        if self.xs.last() == Some(&x) {
+            return;
+        }
+        let inv = sys.invariants(x, &y);
+        self.track_drift(&inv);
+        self.xs.push(x);
+        self.states.push(y);
+        self.invariants
+            .push(inv.into_iter().map(|i| i.value).collect());
     }
 
     /// Largest relative change of any invariant over the run (0 if there are none).
@@ -248,6 +284,22 @@ impl Trajectory {
     }
 }
 
+/// An [`OdeSystem`] counting its right-hand-side evaluations.
+struct Counting<'a, S: OdeSystem> {
+    inner: &'a mut S,
+    evals: usize,
+}
+
+impl<S: OdeSystem> OdeSystem for Counting<'_, S> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn rhs(&mut self, x: f64, y: &[f64], dy: &mut [f64]) {
+        self.evals += 1;
+        self.inner.rhs(x, y, dy)
+    }
+}
+
 struct Recorder<'a, D: Dynamics> {
     sys: &'a D,
     traj: Trajectory,
@@ -258,12 +310,7 @@ struct Recorder<'a, D: Dynamics> {
 impl<D: Dynamics> Recorder<'_, D> {
     fn record(&mut self, x: f64, y: &[f64]) {
         let inv = self.sys.invariants(x, y);
-        for (k, (i0, v)) in self.traj.initial.iter().zip(&inv).enumerate() {
-            let drift = i0.rel_change(v.value);
-            if drift > self.traj.max_drift_each[k] || drift.is_nan() {
-                self.traj.max_drift_each[k] = drift;
-            }
-        }
+        self.traj.track_drift(&inv);
         self.traj.xs.push(x);
         self.traj.states.push(y.to_vec());
         self.traj
@@ -296,8 +343,13 @@ pub fn run<D: Dynamics + Clone>(sys: &mut D, y0: &[f64], spec: &RunSpec) -> Traj
             };
             let mut integ = Dop853::new(opts);
             let mut buf = vec![0.0; y0.len()];
+            // count right-hand sides here: an early stop returns no statistics
+            let mut counted = Counting {
+                inner: &mut *sys,
+                evals: 0,
+            };
             let out = integ.solve(
-                sys,
+                &mut counted,
                 spec.x_start,
                 y0,
                 spec.x_end,
@@ -324,8 +376,8 @@ pub fn run<D: Dynamics + Clone>(sys: &mut D, y0: &[f64], spec: &RunSpec) -> Traj
                     Control::Continue
                 },
             );
+            rec.traj.stats.rhs_evals = counted.evals;
             out.map(|o| {
-                rec.traj.stats.rhs_evals = o.stats.n_rhs;
                 rec.traj.stats.rejected = o.stats.n_rejected;
             })
         }
@@ -357,16 +409,7 @@ pub fn run<D: Dynamics + Clone>(sys: &mut D, y0: &[f64], spec: &RunSpec) -> Traj
     let mut traj = rec.traj;
     if let Err(e) = result {
         // keep the last accepted state, the closest one to where the run stopped
-        if traj.xs.last() != Some(&traj.x_reached) {
-            let inv = observer_sys.invariants(traj.x_reached, &last_y);
-            for (k, (i0, v)) in traj.initial.iter().zip(&inv).enumerate() {
-                traj.max_drift_each[k] = traj.max_drift_each[k].max(i0.rel_change(v.value));
-            }
-            traj.xs.push(traj.x_reached);
-            traj.states.push(last_y);
-            traj.invariants
-                .push(inv.into_iter().map(|i| i.value).collect());
-        }
+        traj.push_last(&observer_sys, traj.x_reached, last_y);
         traj.stop = Some(e);
     }
     traj
@@ -540,4 +583,70 @@ pub fn run_stepper<D: Dynamics + Clone>(
         traj.x_reached = spec.x_end;
     }
     traj
+}
+
+/// Integrate a chain (fbtop) like [`run`] with DOP853, continuing past real poles by
+/// semicircular detours in the complex x-plane ([`crate::painleve::continue_past_poles_partial`]):
+/// the α ≠ 0 solutions are meromorphic (Painlevé property), so the continuation along the
+/// real line is single-valued and the first integrals of (fbtop) hold on every stretch.
+///
+/// The output points are sampled from the dense output of the real stretches; those inside
+/// a detour (`|x − p| < ρ`) have no real-line value computed and are left out. Returns the
+/// trajectory and the continuation (poles crossed, [`crate::painleve::Continuation::stop`]
+/// if it failed on the way; the trajectory keeps everything computed until then).
+/// `spec.method` must be DOP853 and `spec.x_end > spec.x_start`; other specs give an
+/// [`crate::painleve::PainleveError::InvalidInput`].
+pub fn run_past_poles(
+    chain: &mut Chain,
+    y0: &[f64],
+    spec: &RunSpec,
+) -> Result<(Trajectory, crate::painleve::Continuation), crate::painleve::PainleveError> {
+    use crate::painleve::{continue_past_poles_partial, ContinuationOptions, PainleveError};
+    let Method::Dop853 { rtol, atol } = spec.method else {
+        return Err(PainleveError::InvalidInput(
+            "continuation past poles integrates with dop853".to_string(),
+        ));
+    };
+    let mut opts = ContinuationOptions::default();
+    opts.ode.rtol = rtol;
+    opts.ode.atol = atol;
+    // (Chain::dim, the matrix size: `chain.dim()` on `&mut Chain` finds the packed size of
+    // the blanket `OdeSystem for &mut T` first)
+    let d = Chain::dim(chain);
+    let state = ChainState::unpack(d, y0);
+    let cont = continue_past_poles_partial(chain, &state, spec.x_start, spec.x_end, &opts)?;
+    let observer_sys = chain.clone();
+    let mut rec = Recorder {
+        sys: &observer_sys,
+        traj: Trajectory::start(&observer_sys, spec.x_start, y0),
+        grid: Vec::new(),
+        next: 0,
+    };
+    rec.record(spec.x_start, y0);
+    let mut buf = vec![0.0; y0.len()];
+    for &x in spec.output_points().iter().skip(1) {
+        if x > cont.x {
+            break;
+        }
+        // inside a detour: the real line near the pole is not part of the continuation
+        if cont.poles.iter().any(|p| (x - p.center).abs() < p.radius) {
+            continue;
+        }
+        if let Some(seg) = cont.segments.iter().find(|s| {
+            let (a, b) = s.x_range();
+            s.n_steps() > 0 && x >= a && x <= b
+        }) {
+            if seg.eval(x, &mut buf).is_some() {
+                rec.record(x, &buf);
+            }
+        }
+    }
+    let mut traj = rec.traj;
+    traj.stats.steps = cont.segments.iter().map(|s| s.n_steps()).sum();
+    traj.x_reached = cont.x;
+    if cont.stop.is_some() {
+        // the last state reached, as in `run`
+        traj.push_last(&observer_sys, cont.x, cont.end.pack());
+    }
+    Ok((traj, cont))
 }

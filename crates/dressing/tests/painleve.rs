@@ -435,3 +435,36 @@ fn bad_input_is_an_error() {
         Err(PainleveError::InvalidInput(_))
     ));
 }
+
+/// A continuation that cannot finish keeps what it computed: with at most one pole allowed,
+/// case (b) (poles near 1.827, 4.907, …) stops at the second with the first crossed, both
+/// real stretches kept and the state at the stop; `continue_past_poles` turns the same
+/// stop into an error. The first pole, located from the growth before it, is a double pole
+/// (order 2.00 to 0.05) lying inside its detour.
+#[test]
+fn partial_continuation_keeps_what_it_computed() {
+    let case = CaseB::new(c(1.0, 0.0)).unwrap();
+    let mut chain = case.chain().unwrap();
+    let o = ContinuationOptions {
+        max_poles: 1,
+        ..ContinuationOptions::default()
+    };
+    let cn = continue_past_poles_partial(&mut chain, &state_b(), 0.0, 10.0, &o).unwrap();
+    assert!(
+        matches!(cn.stop, Some(PainleveError::InvalidInput(_))),
+        "{:?}",
+        cn.stop
+    );
+    assert_eq!(cn.poles.len(), 1);
+    assert_eq!(cn.segments.len(), 2);
+    let p = &cn.poles[0];
+    assert!((p.order - 2.0).abs() < 0.05, "order {}", p.order);
+    assert!((p.pole - p.center).abs() < p.radius);
+    assert!(cn.x > p.pole + p.radius && cn.x < 10.0);
+    let (_, b) = cn.segments[1].x_range();
+    assert_eq!(cn.x, b);
+    assert!(matches!(
+        continue_past_poles(&mut chain, &state_b(), 0.0, 10.0, &o),
+        Err(PainleveError::InvalidInput(_))
+    ));
+}
