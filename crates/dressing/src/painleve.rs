@@ -697,7 +697,8 @@ pub struct Continuation {
     pub stop: Option<PainleveError>,
 }
 
-/// Position and order of a pole just beyond `x2` (the end of the real stretch `dense`), from
+/// Position and order of a pole of an (fbtop) solution just beyond `x2` (the end of the real
+/// stretch `dense`), from
 /// the logarithmic derivative `g(x) = (|S|²)'/|S|² = 2 S·S'/|S|²` at `x1 = x2 − dist/2` and
 /// `x2`: for `|S|² ≈ c (p − x)^{−2m}`, `p − x = 2m/g`, so `m = (x2 − x1)/(2(1/g1 − 1/g2))` and
 /// `p = x2 + 2m/g2`. Returns `(x2 + dist, 1)` (a simple pole at the distance estimate) when
@@ -754,7 +755,7 @@ pub fn continue_past_poles(
     }
 }
 
-/// [`continue_past_poles`] keeping what was computed when the run fails on the way (a
+/// [`continue_past_poles`] for (fbtop), keeping what was computed when the run fails on the way (a
 /// detour that fails on both sides, too many poles, an integrator error that is not a
 /// pole): the result then has [`Continuation::stop`] set, with the poles crossed and the
 /// real stretches integrated until then. Invalid input is still an error.

@@ -387,7 +387,7 @@ impl Monodromy {
     }
 }
 
-/// A map λ ↦ M(λ) that Floquet analyses and band scans can sample: [`Monodromy`] (any λ) or
+/// A map λ ↦ M(λ), the monodromy of (schper), that Floquet analyses and band scans can sample: [`Monodromy`] (any λ) or
 /// [`crate::spectral::window::WindowMonodromy`] (real λ in its window).
 pub trait FloquetMap: Send + Sync {
     /// The period T.
@@ -684,7 +684,8 @@ pub fn analyse(
     }
 }
 
-/// For a real symplectic monodromy the multipliers come in pairs τ, 1/τ. A small multiplier
+/// For a real symplectic monodromy the multipliers come in pairs τ, 1/τ (the symmetry stated
+/// after (schper)). A small multiplier
 /// |τ| < 1 computed directly carries the absolute error ε‖M‖ of the large ones, which is
 /// large relative to |τ|; replaced by 1/τ_b for its partner τ_b (the large multiplier with
 /// 1/τ_b nearest to τ), it is as accurate relative to itself as τ_b. Multipliers within

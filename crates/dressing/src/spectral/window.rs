@@ -1,5 +1,6 @@
-//! The monodromy of a real periodic potential on a λ-window, by Chebyshev-interpolated block
-//! propagators: the fast path of band scans.
+//! The monodromy M(λ) of the periodic operator (schper), `L = −D² + U(x)` with a real
+//! potential, on a λ-window, by Chebyshev-interpolated block propagators: the fast path of
+//! band scans.
 //!
 //! Split the period into B equal blocks. The propagator `S_b(λ)` of
 //! `Ψ' = [[0, I], [U − λ, 0]]Ψ` over block b is an entire function of λ (the coefficient is
@@ -57,8 +58,8 @@ enum Coeffs {
     Dyn(Vec<DMatrix<f64>>),
 }
 
-/// The monodromy λ ↦ M(λ) of a real periodic potential on a window `[lo, hi]`, from
-/// Chebyshev interpolants of the block propagators (module documentation).
+/// The monodromy λ ↦ M(λ) of (schper) for a real periodic potential on a window `[lo, hi]`,
+/// from Chebyshev interpolants of the block propagators (module documentation).
 #[derive(Debug, Clone)]
 pub struct WindowMonodromy {
     d: usize,
