@@ -698,9 +698,8 @@ pub struct Continuation {
 }
 
 /// Position and order of a pole of an (fbtop) solution just beyond `x2` (the end of the real
-/// stretch `dense`), from
-/// the logarithmic derivative `g(x) = (|S|²)'/|S|² = 2 S·S'/|S|²` at `x1 = x2 − dist/2` and
-/// `x2`: for `|S|² ≈ c (p − x)^{−2m}`, `p − x = 2m/g`, so `m = (x2 − x1)/(2(1/g1 − 1/g2))` and
+/// stretch `dense`), from the logarithmic derivative `g(x) = (|S|²)'/|S|² = 2 S·S'/|S|²` at
+/// `x1 = x2 − dist/2` and `x2`: for `|S|² ≈ c (p − x)^{−2m}`, `p − x = 2m/g`, so `m = (x2 − x1)/(2(1/g1 − 1/g2))` and
 /// `p = x2 + 2m/g2`. Returns `(x2 + dist, 1)` (a simple pole at the distance estimate) when
 /// the fit is not usable.
 pub fn pole_from_growth(

@@ -21,10 +21,10 @@
 //! h⁸, …); m is doubled until the extrapolants from (m/2, m) and (m, 2m) substeps agree to
 //! 1e-14 at both ends of the window, so the one used is accurate to about 1e-14/255 (or
 //! until the agreement stops improving, below 1e-11: the rounding floor of long products
-//! at large |λ|, reported by [`WindowMonodromy::substep_change`]).
-//! P is doubled from 16 until the last Chebyshev
-//! coefficients of every block are at rounding level (below 2e-15 of the largest, or no
-//! longer shrinking under doubling while below 1e-13), else B is doubled.
+//! at large |λ|, reported by [`WindowMonodromy::substep_change`]). P is doubled from 16
+//! until the last Chebyshev coefficients of every block are at rounding level (below 2e-15
+//! of the largest, or no longer shrinking under doubling while below 1e-13), else B is
+//! doubled.
 //!
 //! Real potentials and real λ only: the monodromy is then real, and the Floquet analysis of
 //! [`crate::spectral::floquet::analyse`] applies unchanged.
