@@ -17,7 +17,10 @@ use dressing::lax::{chain_invariants, top_invariants};
 use dressing::linalg::CMat;
 use dressing::ode::magnus::MagnusOrder;
 use dressing::ode::{Control, Dop853, Dop853Options};
-use dressing::painleve::{CaseA, CaseB};
+use dressing::painleve::{
+    continue_past_poles, semicircle_detour, semicircle_detour_lower, CaseA, CaseB,
+    ContinuationOptions,
+};
 use dressing::spectral::algebraic::AlgebraicSpectrum;
 use dressing::spectral::bands::{band_structure, BandOptions, BandStructure, EdgeKind};
 use dressing::spectral::discrete::oscillator_levels;
@@ -681,6 +684,45 @@ fn chain_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
         error: dint,
         // as for (a)
         tolerance: 1e-11,
+    });
+    // meromorphic solutions (Painlevé transcendents): around the first real pole, the
+    // semicircles above and below give the same state on the other side
+    let opts = ContinuationOptions::default();
+    let cn = continue_past_poles(&mut chain, &sb, 0.0, 3.0, &opts)
+        .map_err(|e| lib_err("Painlevé (b) continuation", e))?;
+    let p = cn
+        .poles
+        .first()
+        .ok_or_else(|| lib_err("Painlevé (b) continuation", "no pole on [0, 3]"))?;
+    let up = semicircle_detour(&mut chain, &p.before, p.center, p.radius, opts.ode)
+        .map_err(|e| lib_err("Painlevé (b) detour", e))?
+        .pack();
+    let down = semicircle_detour_lower(&mut chain, &p.before, p.center, p.radius, opts.ode)
+        .map_err(|e| lib_err("Painlevé (b) detour", e))?
+        .pack();
+    let scale = up.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+    let diff = up
+        .iter()
+        .zip(&down)
+        .fold(0.0f64, |a, (u, l)| a.max((u - l).abs()))
+        / scale;
+    out.push(Claim {
+        id: "painleve-b-meromorphic",
+        section: "painleve",
+        label: "(sys2)",
+        statement: format!(
+            "The solutions are Painlevé transcendents, hence meromorphic: continued around the \
+             real pole at x ≈ {:.6} (order {:.2}, located from the growth before it) along a \
+             semicircle of radius {} above and one below, the chain (b) arrives at the same \
+             state (largest difference relative to its size).",
+            p.pole, p.order, p.radius
+        ),
+        expected: json_num(0.0),
+        computed: json_num(diff),
+        error: diff,
+        // two DOP853 runs at rtol 1e-13 along half-circles of radius 0.25: measured 3.3e-12;
+        // the bound of tests/painleve.rs, 1e-10 of the state's size
+        tolerance: 1e-10,
     });
     Ok(())
 }
