@@ -620,6 +620,11 @@ period = "2*pi"
     // a band structure needs a self-adjoint potential
     let (st, _, err) = simulate_text_cmd("spectrum", text, &["--lambda", "0:3"]);
     assert_user_error(st, &err, &["self-adjoint"]);
+    // discrete levels need a self-adjoint potential (and the message has no "x = NaN")
+    let osc = "[potential]\nU = [[\"x^2\"]]\nU_imag = [[\"0.5*x\"]]\n";
+    let (st, _, err) = simulate_text_cmd("eigen", osc, &["--count", "3"]);
+    assert_user_error(st, &err, &["real symmetric", "self-adjoint"]);
+    assert!(!err.contains("NaN"), "{err}");
     // U_imag must match U
     let bad =
         "[potential]\nU = [[\"cos(x)\"]]\nU_imag = [[\"1\", \"2\"], [\"3\", \"4\"]]\nperiod = 1\n";

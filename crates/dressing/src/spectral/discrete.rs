@@ -73,7 +73,11 @@ pub enum DiscreteError {
     #[error("count must be at least 1")]
     ZeroCount,
     /// The potential is not real symmetric (flags or sampled values).
-    #[error("the potential must be real symmetric (U = Uᵀ real); it is not at x = {x}")]
+    #[error(
+        "the potential must be real symmetric (U = Uᵀ real): the Hermite–Galerkin levels are \
+         those of a self-adjoint operator{}",
+        at_point(*.x)
+    )]
     NotRealSymmetric {
         /// A point where the violation was seen (NaN when the trait flags say so).
         x: f64,
@@ -210,6 +214,15 @@ pub fn oscillator_levels_with(
     };
     check_common(count, opts, sigma)?;
     adaptive(count, 2, opts, |m| Ok(rotated_frame_matrix(osc, sigma, m)))
+}
+
+/// "; it is not at x = …" for a sampled violation, nothing when the potential's flags say so.
+fn at_point(x: f64) -> String {
+    if x.is_nan() {
+        String::new()
+    } else {
+        format!("; it is not at x = {x}")
+    }
 }
 
 /// The lowest `count` levels of `−D² + U(x)` for a real symmetric confining potential,
