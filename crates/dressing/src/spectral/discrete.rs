@@ -74,8 +74,8 @@ pub enum DiscreteError {
     ZeroCount,
     /// The potential is not real symmetric (flags or sampled values).
     #[error(
-        "the potential must be real symmetric (U = Uᵀ real): the Hermite–Galerkin levels are \
-         those of a self-adjoint operator{}",
+        "the potential must be real symmetric (U = Uᵀ real) for the Hermite–Galerkin levels of \
+         a self-adjoint operator; it is not{}",
         at_point(*.x)
     )]
     NotRealSymmetric {
@@ -83,9 +83,9 @@ pub enum DiscreteError {
         x: f64,
     },
     /// The potential has a non-finite entry.
-    #[error("the potential has a non-finite entry at x = {x}")]
+    #[error("the potential has a non-finite value{}", at_point(*.x))]
     NonFinite {
-        /// The point.
+        /// The point (NaN when seen in the assembled Galerkin matrix).
         x: f64,
     },
     /// The potential is not confining: the smallest eigenvalue of `U(x)` does not grow
@@ -216,12 +216,13 @@ pub fn oscillator_levels_with(
     adaptive(count, 2, opts, |m| Ok(rotated_frame_matrix(osc, sigma, m)))
 }
 
-/// "; it is not at x = …" for a sampled violation, nothing when the potential's flags say so.
+/// " at x = …" for a sampled point, nothing when there is none (NaN: the potential's flags,
+/// or the assembled matrix).
 fn at_point(x: f64) -> String {
     if x.is_nan() {
         String::new()
     } else {
-        format!("; it is not at x = {x}")
+        format!(" at x = {x}")
     }
 }
 

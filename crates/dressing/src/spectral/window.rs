@@ -150,6 +150,7 @@ impl WindowMonodromy {
         };
         let center = 0.5 * (lo + hi);
         let radius = 0.5 * (hi - lo);
+        let mut last_tail = f64::INFINITY;
         loop {
             let mut points = 16;
             // the previous (coarser) interpolant: accepted when doubling P no longer
@@ -169,6 +170,7 @@ impl WindowMonodromy {
                     .collect::<Result<Vec<_>, _>>()?;
                 let coeffs = chebyshev_coefficients(&values, blocks, points);
                 let tail = tail_size(&coeffs, blocks, points);
+                last_tail = tail;
                 let accepted = if tail <= TAIL_TOL {
                     Some((points, coeffs, tail))
                 } else {
@@ -202,8 +204,8 @@ impl WindowMonodromy {
             if blocks >= 1 << 12 {
                 return Err(FloquetError::NoConvergence {
                     tol: TAIL_TOL,
-                    steps: blocks,
-                    change: f64::NAN,
+                    steps: blocks * substeps,
+                    change: last_tail,
                 });
             }
             blocks *= 2;
