@@ -28,7 +28,9 @@ pub struct SimulateArgs {
     /// End of the interval [default: 10].
     #[arg(long, allow_hyphen_values = true)]
     pub x_end: Option<f64>,
-    /// Integrator: dop853 (adaptive) or rk4 (fixed step) [default: dop853].
+    /// Integrator: dop853 (adaptive), rk4 (fixed step), the Lie–Poisson splittings of a top
+    /// strang (= split2), split4, split6, split8, or the isospectral methods of a chain with
+    /// alpha = 0 isospectral4, isospectral8 [default: dop853].
     #[arg(long)]
     pub method: Option<String>,
     /// Relative tolerance of dop853 [default: 1e-12].

@@ -39,15 +39,15 @@ pub struct SpectrumArgs {
     /// Run both routes (tops of dimension 2) and report the largest disagreement.
     #[arg(long)]
     pub check: bool,
-    /// Magnus order of the monodromy: 4 or 6 [default: 6].
+    /// Magnus order of the monodromy: 4 or 6.
     #[arg(long, default_value_t = 6)]
     pub order: usize,
     /// Target relative accuracy of the monodromy [default: 1e-13].
-    #[arg(long, default_value_t = 1e-13)]
+    #[arg(long, default_value_t = 1e-13, hide_default_value = true)]
     pub tol: f64,
     /// Monodromy used by the band scan of a real symmetric potential: window (Chebyshev
     /// interpolants of block propagators on the window, about 1e-14 relative; used when
-    /// --tol ≥ 1e-13) or magnus (one exponential per Magnus step and λ) [default: window].
+    /// --tol ≥ 1e-13) or magnus (one exponential per Magnus step and λ).
     #[arg(long, default_value = "window")]
     pub scan: String,
 }
