@@ -103,3 +103,35 @@ fn pseudo_mathieu_at_the_critical_amplitude() {
     assert!((first[1].lambda - (5.0 - 2.0 * 5f64.sqrt())).abs() < 1e-9);
     assert_eq!(first[1].kind, EdgeKind::Antiperiodic);
 }
+
+/// Windows a scan cannot serve are refused with typed errors before any work: narrower than
+/// the resolution of λ, or needing more grid points than a scan holds (the oscillation of
+/// cos(T√λ) up to 1e300); the window monodromy refuses windows needing more blocks.
+#[test]
+fn unservable_windows_are_refused() {
+    use dressing::spectral::bands::BandError;
+    use dressing::spectral::floquet::FloquetError;
+    use dressing::spectral::window::WindowMonodromy;
+    let u = PseudoMathieu { a: 1.0 };
+    let mono = Monodromy::new(&u, MagnusOrder::Six, 64).unwrap();
+    let o = BandOptions::default();
+    assert!(matches!(
+        band_structure(&mono, None, 0.0, 1e-300, &o),
+        Err(BandError::WindowTooNarrow(..))
+    ));
+    assert!(matches!(
+        band_structure(&mono, None, 1e6, 1e6 + 1e-4, &o),
+        Err(BandError::WindowTooNarrow(..))
+    ));
+    assert!(matches!(
+        band_structure(&mono, None, 1e300, 1e301, &o),
+        Err(BandError::WindowTooLarge { .. })
+    ));
+    assert!(matches!(
+        WindowMonodromy::new(&u, -1e300, 0.0),
+        Err(FloquetError::WindowTooWide { .. })
+    ));
+    // the messages print the ends as numbers, not 300 digits
+    let e = band_structure(&mono, None, 0.0, 1e-300, &o).unwrap_err();
+    assert!(e.to_string().contains("1e-300"), "{e}");
+}

@@ -26,6 +26,9 @@ use crate::spectral::hill::{self, Boundary};
 use crate::spectral::Potential;
 use rayon::prelude::*;
 
+/// The most grid points a scan takes (about a second of Floquet analyses per 10⁵).
+const MAX_GRID: usize = 2_000_000;
+
 /// The kind of a band edge.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EdgeKind {
@@ -134,8 +137,28 @@ impl Default for BandOptions {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BandError {
     /// The window is empty or not finite.
-    #[error("the window [{0}, {1}] is not valid: it needs finite λmin < λmax")]
+    #[error("the window [{0:?}, {1:?}] is not valid: it needs finite λmin < λmax")]
     Window(f64, f64),
+    /// The window is narrower than the resolution of λ (edges are refined to
+    /// `edge_tol·max(1, |λ|)`).
+    #[error(
+        "the window [{0:?}, {1:?}] is narrower than the resolution of λ (1e-9 of max(1, |λ|)); \
+         widen it, or ask for Floquet data at points"
+    )]
+    WindowTooNarrow(f64, f64),
+    /// The window needs more grid points than a scan can hold.
+    #[error(
+        "the window [{lo:?}, {hi:?}] needs more than {points} grid points to resolve the \
+         oscillation of the Lyapunov function (≈ cos(T√λ)); scan a smaller window"
+    )]
+    WindowTooLarge {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+        /// The limit on grid points.
+        points: usize,
+    },
     /// The potential is not real symmetric.
     #[error(
         "the band structure needs a real symmetric (self-adjoint) potential; for a complex \
@@ -243,6 +266,9 @@ pub fn band_structure_with_progress(
     if !mono.is_real_symmetric() {
         return Err(BandError::NotSelfAdjoint);
     }
+    if hi - lo < 1e-9 * lo.abs().max(hi.abs()).max(1.0) {
+        return Err(BandError::WindowTooNarrow(lo, hi));
+    }
     let t = mono.period();
     // grid: spacing resolving cos(T√λ), and at least min_intervals intervals
     let max_step = (hi - lo) / opts.min_intervals.max(1) as f64;
@@ -253,6 +279,13 @@ pub fn band_structure_with_progress(
             .min(max_step);
         x = (x + step).min(hi);
         grid.push(x);
+        if grid.len() > MAX_GRID {
+            return Err(BandError::WindowTooLarge {
+                lo,
+                hi,
+                points: MAX_GRID,
+            });
+        }
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = grid.len();

@@ -59,7 +59,7 @@ pub enum FloquetError {
         steps: usize,
     },
     /// A λ-window must have finite ends with min < max.
-    #[error("the λ-window [{lo}, {hi}] must have finite ends with min < max")]
+    #[error("the λ-window [{lo:?}, {hi:?}] must have finite ends with min < max")]
     BadWindow {
         /// Lower end.
         lo: f64,
@@ -67,7 +67,7 @@ pub enum FloquetError {
         hi: f64,
     },
     /// λ outside the window an interpolated monodromy was built for.
-    #[error("λ = {lambda} is outside the window [{lo}, {hi}] of the interpolated monodromy")]
+    #[error("λ = {lambda:?} is outside the window [{lo:?}, {hi:?}] of the interpolated monodromy")]
     OutsideWindow {
         /// The λ asked for.
         lambda: f64,
@@ -75,6 +75,19 @@ pub enum FloquetError {
         lo: f64,
         /// Upper end.
         hi: f64,
+    },
+    /// The window needs more blocks than the interpolated monodromy allows.
+    #[error(
+        "the λ-window [{lo:?}, {hi:?}] needs more than {blocks} blocks per period for the \
+         interpolated monodromy"
+    )]
+    WindowTooWide {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+        /// The limit on blocks.
+        blocks: usize,
     },
     /// The interpolated monodromy needs a real potential.
     #[error("the interpolated monodromy needs a real potential")]

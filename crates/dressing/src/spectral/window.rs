@@ -36,6 +36,8 @@ use crate::spectral::Potential;
 use nalgebra::{DMatrix, SMatrix};
 use num_complex::Complex64;
 
+/// The most blocks per period (|λ| up to about 4e7 for a period π).
+const MAX_BLOCKS: usize = 1 << 13;
 /// Target phase `(T/B)·√Λ` of one block.
 const BLOCK_PHASE: f64 = 2.5;
 /// Relative size of the last Chebyshev coefficients accepted as rounding level.
@@ -102,7 +104,16 @@ impl WindowMonodromy {
             umax = umax.max(buf.norm());
         }
         let big_lambda = lo.abs().max(hi.abs()) + umax + 1.0;
-        let mut blocks = ((period * big_lambda.sqrt() / BLOCK_PHASE).ceil() as usize).max(1);
+        let blocks_needed = (period * big_lambda.sqrt() / BLOCK_PHASE).ceil();
+        // (NaN cannot happen: Λ ≥ 1 and T > 0 are finite)
+        if blocks_needed > MAX_BLOCKS as f64 {
+            return Err(FloquetError::WindowTooWide {
+                lo,
+                hi,
+                blocks: MAX_BLOCKS,
+            });
+        }
+        let mut blocks = (blocks_needed as usize).max(1);
         // substeps per block: start from a Magnus step with phase ≤ 0.1 and double until the
         // Richardson extrapolants agree at both window ends
         let mut m = ((period * big_lambda.sqrt() / (0.1 * blocks as f64)).ceil() as usize)
@@ -201,7 +212,7 @@ impl WindowMonodromy {
                 }
                 points *= 2;
             }
-            if blocks >= 1 << 12 {
+            if blocks >= MAX_BLOCKS {
                 return Err(FloquetError::NoConvergence {
                     tol: TAIL_TOL,
                     steps: blocks * substeps,
