@@ -113,7 +113,7 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+        .fold(0.0, dressing::linalg::nan_max)
 }
 
 fn floquet(
@@ -390,7 +390,7 @@ fn top3d_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
         .iter()
         .zip(&i1)
         .map(|(a, b)| a.change_vs_size(b.value))
-        .fold(0.0, f64::max);
+        .fold(0.0, dressing::linalg::nan_max);
     out.push(Claim {
         id: "top3d-invariants",
         section: "example1-3d",
@@ -491,7 +491,7 @@ fn moved(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+        .fold(0.0, dressing::linalg::nan_max)
 }
 
 /// The error of an invariant claim: the drift, or ∞ (a failed claim) if the state barely moved.
@@ -596,7 +596,7 @@ fn chain_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
         .iter()
         .zip(&i1)
         .map(|(a, b)| a.change_vs_size(b.value))
-        .fold(0.0, f64::max);
+        .fold(0.0, dressing::linalg::nan_max);
     out.push(Claim {
         id: "chain3-invariants",
         section: "chain",

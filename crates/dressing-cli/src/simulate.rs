@@ -541,7 +541,7 @@ fn summary_text(
         traj.max_drift_vs_terms_each
             .iter()
             .cloned()
-            .fold(0.0, f64::max)
+            .fold(0.0, dressing::linalg::nan_max)
     );
     s
 }

@@ -273,40 +273,63 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
                  potential (for the discrete levels of a confining one, use `dressing eigen`)",
             ));
         }
-        let run = floquet(pot.as_ref(), args.order, &probes, args.tol, file)?;
+        let scan = args.scan.to_ascii_lowercase();
+        if scan != "window" && scan != "magnus" {
+            return Err(UserError {
+                file: None,
+                field: Some("--scan".into()),
+                message: format!(
+                    "unknown scan monodromy \"{}\"; the choices are window and magnus",
+                    args.scan
+                ),
+            });
+        }
+        // the window monodromy for a band scan where it applies (real symmetric potential,
+        // accuracy asked for not below its ~1e-14); Magnus otherwise, and for --at points
+        let win = window
+            .filter(|_| {
+                scan == "window" && args.tol >= 1e-13 && pot.is_real() && pot.is_symmetric()
+            })
+            .map(|(lo, hi)| WindowMonodromy::new(pot.as_ref(), lo, hi));
+        let (win, win_err) = match win {
+            Some(Ok(w)) => (Some(w), None),
+            Some(Err(e)) => (None, Some(e)),
+            None => (None, None),
+        };
         out.insert("potential".into(), json!(desc));
-        out.insert("period".into(), json_num(run.mono.period()));
-        out.insert(
-            "monodromy".into(),
-            json!({"magnus_order": run.mono.order().order(), "steps_per_period": run.mono.n_steps(),
-                   "relative_error_estimate": json_num(run.est)}),
-        );
-        text += &format!(
-            "{desc}\nmonodromy: Magnus {} with {} steps per period (error estimate {:.1e})\n",
-            run.mono.order().order(),
-            run.mono.n_steps(),
-            run.est
-        );
+        out.insert("period".into(), json_num(pot.period().unwrap_or(f64::NAN)));
+        text += &format!("{desc}\n");
+        let run = if points.is_some() || win.is_none() {
+            let run = floquet(pot.as_ref(), args.order, &probes, args.tol, file).map_err(|e| {
+                match &win_err {
+                    Some(w) => UserError {
+                        message: format!(
+                            "{}; the window monodromy could not be built either: {w}",
+                            e.message
+                        ),
+                        ..e
+                    },
+                    None => e,
+                }
+            })?;
+            out.insert(
+                "monodromy".into(),
+                json!({"magnus_order": run.mono.order().order(), "steps_per_period": run.mono.n_steps(),
+                       "relative_error_estimate": json_num(run.est)}),
+            );
+            text += &format!(
+                "monodromy: Magnus {} with {} steps per period (error estimate {:.1e})\n",
+                run.mono.order().order(),
+                run.mono.n_steps(),
+                run.est
+            );
+            Some(run)
+        } else {
+            None
+        };
         if let Some((lo, hi)) = window {
-            let scan = args.scan.to_ascii_lowercase();
-            if scan != "window" && scan != "magnus" {
-                return Err(UserError {
-                    file: None,
-                    field: Some("--scan".into()),
-                    message: format!(
-                        "unknown scan monodromy \"{}\"; the choices are window and magnus",
-                        args.scan
-                    ),
-                });
-            }
-            // the window monodromy where it applies (real symmetric potential, accuracy
-            // asked for not below its ~1e-14); Magnus otherwise
-            let win =
-                (scan == "window" && args.tol >= 1e-13 && pot.is_real() && pot.is_symmetric())
-                    .then(|| WindowMonodromy::new(pot.as_ref(), lo, hi).ok())
-                    .flatten();
-            let map: &dyn FloquetMap = match &win {
-                Some(w) => {
+            let map: &dyn FloquetMap = match (&win, &run) {
+                (Some(w), _) => {
                     out.insert(
                         "scan".into(),
                         json!({"monodromy": "window", "blocks": w.blocks(),
@@ -321,10 +344,11 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
                     );
                     w
                 }
-                None => {
+                (None, Some(r)) => {
                     out.insert("scan".into(), json!({"monodromy": "magnus"}));
-                    &run.mono
+                    &r.mono
                 }
+                (None, None) => unreachable!("Magnus is run when there is no window monodromy"),
             };
             let bar = crate::progress::Bar::new("scanning λ");
             let bs = band_structure_with_progress(
@@ -371,7 +395,8 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
             let mut arr = Vec::new();
             text += "points:\n";
             for &l in pts {
-                let p = run.mono.analyse(l).map_err(|e| UserError::file(file, e))?;
+                let mono = &run.as_ref().expect("Magnus is run for points").mono;
+                let p = mono.analyse(l).map_err(|e| UserError::file(file, e))?;
                 let taus: Vec<String> = p
                     .multipliers
                     .iter()

@@ -528,12 +528,15 @@ fn spectrum_of_the_pseudo_mathieu_example() {
     assert!(v["method"].as_str().unwrap().starts_with("floquet"));
     // the scan ran on the window monodromy; the Magnus scan finds the same edges
     assert_eq!(v["scan"]["monodromy"], "window");
+    // (no Magnus monodromy is built for a window scan alone)
+    assert!(v.get("monodromy").is_none());
     assert!(v["scan"]["interpolation_tail"].as_f64().unwrap() < 1e-13);
     let m = spectrum_json(
         &root().join("examples/potential-pseudo-mathieu.toml"),
         &["--lambda", "-3:20", "--scan", "magnus"],
     );
     assert_eq!(m["scan"]["monodromy"], "magnus");
+    assert_eq!(m["monodromy"]["magnus_order"], 6);
     let em = m["edges"].as_array().unwrap();
     assert_eq!(em.len(), edges.len());
     for (x, y) in edges.iter().zip(em) {

@@ -70,9 +70,13 @@ pub enum LinalgError {
         /// The tolerance the sum was compared against.
         tol: f64,
     },
-    /// The complex Schur decomposition of `C` did not converge (or returned a non-finite or
-    /// inaccurate factorisation).
-    #[error("the complex Schur decomposition of C failed to converge to an accurate result")]
+    /// The complex Schur decomposition (of `C` in the Sylvester solve, or of a matrix whose
+    /// eigenvalues were asked for) did not converge, or returned a non-finite or inaccurate
+    /// factorisation.
+    #[error(
+        "the complex Schur decomposition (of C in the Sylvester solve, or of the matrix whose \
+         eigenvalues were asked for) failed to converge to an accurate result"
+    )]
     SchurFailed,
 }
 
@@ -135,6 +139,17 @@ fn fmt_complex(z: Complex64) -> String {
 // ---------------------------------------------------------------------------------------------
 // Constructors and norms
 // ---------------------------------------------------------------------------------------------
+
+/// `max(a, b)` that propagates NaN (unlike [`f64::max`], which drops it): for folding error
+/// measures, where a NaN must make the result NaN and fail every `≤ tol` test, never read as
+/// zero.
+pub fn nan_max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
 
 /// Builds a [`CMat`] from rows of `(re, im)` pairs, e.g.
 /// `cmat_from_rows(&[[(1.0, 0.0), (0.0, 1.0)], [(0.0, 0.0), (1.0, 0.0)]])`.

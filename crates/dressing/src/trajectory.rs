@@ -275,7 +275,10 @@ impl Trajectory {
 
     /// Largest relative change of any invariant over the run (0 if there are none).
     pub fn max_rel_drift(&self) -> f64 {
-        self.max_drift_each.iter().cloned().fold(0.0, f64::max)
+        self.max_drift_each
+            .iter()
+            .cloned()
+            .fold(0.0, crate::linalg::nan_max)
     }
 
     /// The invariant values at the last output point.

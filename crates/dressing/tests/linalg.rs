@@ -560,7 +560,8 @@ fn non_finite_not_square_and_empty_are_refused() {
     );
     assert_eq!(
         LinalgError::SchurFailed.to_string(),
-        "the complex Schur decomposition of C failed to converge to an accurate result"
+        "the complex Schur decomposition (of C in the Sylvester solve, or of the matrix whose \
+         eigenvalues were asked for) failed to converge to an accurate result"
     );
 }
 

@@ -260,3 +260,23 @@ fn tabulated_potential_interpolates_to_the_eighth_order() {
     assert!(tab.eval(1.4).iter().all(|z| z.re.is_finite()));
     assert!(tab.eval(1.7)[(0, 0)].re.is_nan());
 }
+
+/// A run whose coarse monodromy overflows (Magnus with too few steps at λ = 1e10: the
+/// exponent series diverges) is not converged: the NaN change must not read as zero (it did,
+/// through `f64::max`, and a 32-step garbage monodromy was accepted with estimate 0).
+#[test]
+fn an_overflowing_monodromy_is_not_converged() {
+    let u = PseudoMathieu { a: 3.0 };
+    let r = Monodromy::converged(&u, MagnusOrder::Six, &[1e10], 1e-13);
+    assert!(
+        matches!(
+            r,
+            Err(dressing::spectral::floquet::FloquetError::NoConvergence { .. })
+        ),
+        "{:?}",
+        r.map(|(m, e)| (m.n_steps(), e))
+    );
+    let r = Monodromy::converged(&u, MagnusOrder::Six, &[-1e300], 1e-13);
+    let e = r.map(|(m, e)| (m.n_steps(), e)).unwrap_err();
+    assert!(e.to_string().contains("not finite"), "{e}");
+}

@@ -665,7 +665,7 @@ fn cluster(lam: &[f64], err: &[f64]) -> Vec<Level> {
         let members = &lam[i..j];
         let mean = members.iter().sum::<f64>() / members.len() as f64;
         let spread = members[members.len() - 1] - members[0];
-        let emax = err[i..j].iter().cloned().fold(0.0, f64::max);
+        let emax = err[i..j].iter().cloned().fold(0.0, crate::linalg::nan_max);
         out.push(Level {
             lambda: mean,
             multiplicity: j - i,

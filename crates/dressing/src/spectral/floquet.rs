@@ -37,7 +37,8 @@ pub enum FloquetError {
     /// No step count reached the accuracy asked for.
     #[error(
         "the monodromy did not converge to {tol:e} with up to {steps} Magnus steps per period \
-         (last change {change:e})"
+         ({})",
+        last_change(*.change)
     )]
     NoConvergence {
         /// Requested relative accuracy.
@@ -95,6 +96,15 @@ pub enum FloquetError {
     /// An eigenvalue computation failed.
     #[error("{0}")]
     Linalg(#[from] linalg::LinalgError),
+}
+
+/// The tail of [`FloquetError::NoConvergence`]: the last change, or that M overflowed.
+fn last_change(change: f64) -> String {
+    if change.is_finite() {
+        format!("last change {change:e}")
+    } else {
+        "the monodromy is not finite: |λ| too large for the step counts tried".to_string()
+    }
 }
 
 /// A matrix polynomial in λ: `coeffs[p]` multiplies λ^p.
@@ -290,7 +300,7 @@ impl Monodromy {
                     let b = fine.matrix(Complex64::new(l, 0.0));
                     (a - &b).norm() / b.norm()
                 })
-                .fold(0.0, f64::max);
+                .fold(0.0, crate::linalg::nan_max);
             // the error of the finer run is 2^-p of the change (order p)
             let est = change / (1u64 << order.order()) as f64;
             if est < tol {

@@ -36,6 +36,9 @@ use crate::spectral::Potential;
 use nalgebra::{DMatrix, SMatrix};
 use num_complex::Complex64;
 
+/// The most Magnus steps per period in one setup run (their λ-free parts are kept: about
+/// 400 bytes a step for 2d = 4).
+const MAX_STEPS: usize = 1 << 19;
 /// The most blocks per period (|λ| up to about 4e7 for a period π).
 const MAX_BLOCKS: usize = 1 << 13;
 /// Target phase `(T/B)·√Λ` of one block.
@@ -131,10 +134,10 @@ impl WindowMonodromy {
                     one.blocks(l, blocks)?,
                     two.blocks(l, blocks)?,
                 );
-                change = change.max(relative_change(
-                    &richardson(&s_one, &s_half),
-                    &richardson(&s_two, &s_one),
-                ));
+                change = crate::linalg::nan_max(
+                    change,
+                    relative_change(&richardson(&s_one, &s_half), &richardson(&s_two, &s_one)),
+                );
             }
             // converged, or at the rounding floor: the change no longer shrinks (the h⁸
             // error of the extrapolants would fall by 256 per doubling)
@@ -147,7 +150,8 @@ impl WindowMonodromy {
                 };
                 break (2 * m, change, e);
             }
-            if m >= 1 << 12 {
+            // (a NaN change: the propagators overflow, and finer steps will not help)
+            if m >= 1 << 12 || 4 * m * blocks > MAX_STEPS || change.is_nan() {
                 return Err(FloquetError::NoConvergence {
                     tol: SUBSTEP_TOL,
                     steps: 2 * m * blocks,
@@ -182,6 +186,13 @@ impl WindowMonodromy {
                 let coeffs = chebyshev_coefficients(&values, blocks, points);
                 let tail = tail_size(&coeffs, blocks, points);
                 last_tail = tail;
+                if tail.is_nan() {
+                    return Err(FloquetError::NoConvergence {
+                        tol: TAIL_TOL,
+                        steps: blocks * substeps,
+                        change: tail,
+                    });
+                }
                 let accepted = if tail <= TAIL_TOL {
                     Some((points, coeffs, tail))
                 } else {
@@ -222,6 +233,13 @@ impl WindowMonodromy {
             blocks *= 2;
             // the same Magnus step length: half the substeps per block
             substeps = (substeps / 2).max(2);
+            if blocks * substeps > MAX_STEPS {
+                return Err(FloquetError::NoConvergence {
+                    tol: TAIL_TOL,
+                    steps: blocks * substeps,
+                    change: last_tail,
+                });
+            }
             setup = Extrapolation {
                 coarse: Steps::new(u, period, blocks * substeps / 2)?,
                 fine: Steps::new(u, period, blocks * substeps)?,
@@ -464,7 +482,7 @@ fn relative_change(a: &[DMatrix<f64>], b: &[DMatrix<f64>]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).norm() / y.norm())
-        .fold(0.0, f64::max)
+        .fold(0.0, crate::linalg::nan_max)
 }
 
 /// Chebyshev coefficients (first-kind points, constant term halved) of every block:
@@ -498,7 +516,7 @@ fn tail_size(coeffs: &[DMatrix<f64>], blocks: usize, points: usize) -> f64 {
             let tail = block[points - 2].amax().max(block[points - 1].amax());
             tail / scale.max(f64::MIN_POSITIVE)
         })
-        .fold(0.0, f64::max)
+        .fold(0.0, crate::linalg::nan_max)
 }
 
 fn pack(coeffs: Vec<DMatrix<f64>>, n: usize) -> Coeffs {
