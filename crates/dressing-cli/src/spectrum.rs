@@ -57,7 +57,7 @@ pub struct SpectrumArgs {
 pub struct EigenArgs {
     /// The problem file with a confining [potential].
     pub problem: PathBuf,
-    /// Number of eigenvalues (counted with multiplicity).
+    /// Number of levels: distinct eigenvalues, each reported with its multiplicity.
     #[arg(long, default_value_t = 10)]
     pub count: usize,
     /// Print one JSON object on stdout.

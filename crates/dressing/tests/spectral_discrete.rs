@@ -363,3 +363,28 @@ fn non_real_symmetric_refused() {
         ));
     }
 }
+
+/// Asking for more levels than the largest basis resolves is a clear error naming the limit.
+#[test]
+fn too_many_levels_are_refused_with_the_limit() {
+    use dressing::spectral::discrete::{galerkin_levels, DiscreteError, GalerkinOptions};
+    use dressing::spectral::potential::ExoticOscillator;
+    let osc = ExoticOscillator {
+        alpha: 1.0,
+        k: 0.5,
+        omega0: 0.0,
+        omega1: 0.0,
+    };
+    let o = GalerkinOptions::default();
+    let e = galerkin_levels(&osc, 100_000, &o).unwrap_err();
+    assert!(
+        matches!(e, DiscreteError::TooManyLevels { max_count: 140, .. }),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("at most 140"), "{e}");
+    // the limit is sharp: 141 is refused (140 runs, in about 15 s)
+    assert!(matches!(
+        galerkin_levels(&osc, 141, &o),
+        Err(DiscreteError::TooManyLevels { .. })
+    ));
+}

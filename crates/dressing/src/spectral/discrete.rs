@@ -69,6 +69,19 @@ pub enum DiscreteError {
         /// What is required of it.
         reason: &'static str,
     },
+    /// More levels asked for than the basis can resolve.
+    #[error(
+        "{count} levels asked for, but a Hermite–Galerkin basis of at most {max_basis} functions \
+         resolves at most {max_count}: ask for fewer"
+    )]
+    TooManyLevels {
+        /// Levels asked for.
+        count: usize,
+        /// The most levels the default basis sizes allow.
+        max_count: usize,
+        /// The largest basis.
+        max_basis: usize,
+    },
     /// `count` was zero.
     #[error("count must be at least 1")]
     ZeroCount,
@@ -310,6 +323,15 @@ fn check_common(count: usize, opts: &GalerkinOptions, sigma: f64) -> Result<(), 
         });
     }
     let n0 = initial_n(count, opts);
+    if opts.n_basis.is_none() && opts.max_basis < n0 + n0.div_ceil(2) {
+        // the largest count whose initial basis 2·count + 40 fits: 1.5·(2c + 40) ≤ max_basis
+        let max_count = (opts.max_basis * 2 / 3).saturating_sub(40) / 2;
+        return Err(DiscreteError::TooManyLevels {
+            count,
+            max_count,
+            max_basis: opts.max_basis,
+        });
+    }
     if n0 < 2 || opts.max_basis < n0 + n0.div_ceil(2) {
         return Err(DiscreteError::InvalidParameter {
             name: "max_basis",
