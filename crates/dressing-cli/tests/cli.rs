@@ -407,14 +407,14 @@ const BLOWUP_POLE: f64 = include!("data/pole_x.txt");
 #[test]
 fn non_positive_tolerance() {
     let (st, _, err) = simulate_text(TOP_OK, &["--rtol", "0"]);
-    assert_user_error(
-        st,
-        &err,
-        &["option `--rtol`", "rtol = 0e0 must be positive"],
-    );
+    assert_user_error(st, &err, &["option `--rtol`", "rtol = 0e0", "rtol ≥ 10 ε"]);
     let text = TOP_OK.replace("x_end = 0.5", "x_end = 0.5\nrtol = -1e-3");
     let (st, _, err) = simulate_text(&text, &[]);
-    assert_user_error(st, &err, &["field `integrate.rtol`", "must be positive"]);
+    assert_user_error(st, &err, &["field `integrate.rtol`", "rtol ≥ 10 ε"]);
+    // below rounding: refused before the run, with the number printed as a number
+    let (st, out, err) = simulate_text(TOP_OK, &["--rtol", "1e-20"]);
+    assert_user_error(st, &err, &["option `--rtol`", "rtol = 1e-20"]);
+    assert!(out.is_empty(), "{out}");
 }
 
 #[test]

@@ -92,8 +92,11 @@ pub enum RunSpecError {
     /// The interval is empty.
     #[error("the interval is empty: x_start = x_end = {0}")]
     EmptyInterval(f64),
-    /// A tolerance is not positive.
-    #[error("the tolerance {name} = {value:e} must be positive")]
+    /// A tolerance is out of range (rtol: at least 10 ε; atol: non-negative).
+    #[error(
+        "the tolerance {name} = {value:e} must be finite, with rtol ≥ 10 ε = 2.2e-15 (the \
+         integrator cannot do better than rounding) and atol ≥ 0"
+    )]
     Tolerance {
         /// Which tolerance.
         name: &'static str,
@@ -136,7 +139,7 @@ impl RunSpec {
         let len = (self.x_end - self.x_start).abs();
         match self.method {
             Method::Dop853 { rtol, atol } => {
-                if !(rtol.is_finite() && rtol > 0.0) {
+                if !(rtol.is_finite() && rtol >= 10.0 * f64::EPSILON) {
                     return Err(RunSpecError::Tolerance {
                         name: "rtol",
                         value: rtol,

@@ -72,27 +72,27 @@ impl Dop853Options {
         let bad = |s: String| Err(OdeError::InvalidOption(s));
         if !(self.rtol.is_finite() && self.rtol >= 10.0 * f64::EPSILON) {
             return bad(format!(
-                "rtol = {} must be finite and at least 10 eps = {:e}",
+                "rtol = {:e} must be finite and at least 10 eps = {:e}",
                 self.rtol,
                 10.0 * f64::EPSILON
             ));
         }
         if !(self.atol.is_finite() && self.atol >= 0.0) {
             return bad(format!(
-                "atol = {} must be finite and non-negative",
+                "atol = {:e} must be finite and non-negative",
                 self.atol
             ));
         }
         if let Some(h) = self.h_init {
             if !(h.is_finite() && h > 0.0) {
                 return bad(format!(
-                    "h_init = {h} must be finite and positive (it is a magnitude)"
+                    "h_init = {h:e} must be finite and positive (it is a magnitude)"
                 ));
             }
         }
         if let Some(h) = self.h_max {
             if h.is_nan() || h <= 0.0 {
-                return bad(format!("h_max = {h} must be positive"));
+                return bad(format!("h_max = {h:e} must be positive"));
             }
         }
         if self.max_steps == 0 {
