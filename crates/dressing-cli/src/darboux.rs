@@ -61,11 +61,12 @@ pub fn darboux(args: &DarbouxArgs) -> Result<String, UserError> {
     if !args.beta.is_finite() {
         return Err(UserError::usage("--beta must be a finite number"));
     }
-    if args.samples < 8 {
+    // (each sample is a row of the written table; a million is already ~100 MB of text)
+    if !(8..=1_000_000).contains(&args.samples) {
         return Err(UserError {
             file: None,
             field: Some("--samples".into()),
-            message: "must be at least 8".into(),
+            message: format!("must be between 8 and 1,000,000, found {}", args.samples),
         });
     }
     let (mono, _) = Monodromy::converged(u.as_ref(), MagnusOrder::Six, &[args.beta], 1e-13)

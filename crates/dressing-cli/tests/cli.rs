@@ -993,4 +993,19 @@ fn darboux_refuses_a_beta_inside_the_spectrum() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_user_error(o.status.code().unwrap(), &err, &["pm.toml", "β = 1"]);
     assert!(!out.exists());
+    for n in ["3", "100000000"] {
+        let o = run(&[
+            "darboux",
+            src.to_str().unwrap(),
+            "--beta",
+            "-1",
+            "--samples",
+            n,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_user_error(o.status.code().unwrap(), &err, &["option `--samples`", n]);
+        assert!(!out.exists());
+    }
 }
