@@ -45,9 +45,10 @@ pub struct SpectrumArgs {
     /// Target relative accuracy of the monodromy [default: 1e-13].
     #[arg(long, default_value_t = 1e-13, hide_default_value = true)]
     pub tol: f64,
-    /// Monodromy used by the band scan of a real symmetric potential: window (Chebyshev
-    /// interpolants of block propagators on the window, about 1e-14 relative; used when
-    /// --tol ≥ 1e-13) or magnus (one exponential per Magnus step and λ).
+    /// Monodromy used for a real potential (the band scan of a symmetric one, and the points
+    /// of --at): window (Chebyshev interpolants of block propagators on the window or the
+    /// points' range, about 1e-14 relative; used when --tol ≥ 1e-13) or magnus (one
+    /// exponential per Magnus step and λ).
     #[arg(long, default_value = "window")]
     pub scan: String,
 }
@@ -299,7 +300,20 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
         out.insert("potential".into(), json!(desc));
         out.insert("period".into(), json_num(pot.period().unwrap_or(f64::NAN)));
         text += &format!("{desc}\n");
-        let run = if points.is_some() || win.is_none() {
+        // Floquet data at points: the window monodromy over their range where it applies
+        // (it reaches |λ| ~ 1e6 and beyond, where Magnus at 1e-13 runs out of steps)
+        let pts_win = points
+            .as_ref()
+            .filter(|_| scan == "window" && args.tol >= 1e-13 && pot.is_real())
+            .and_then(|p| {
+                let lo = p.iter().cloned().fold(f64::INFINITY, f64::min);
+                let hi = p.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                let pad = 1e-6 * lo.abs().max(hi.abs()).max(1.0);
+                WindowMonodromy::new(pot.as_ref(), lo - pad, hi + pad).ok()
+            });
+        let need_magnus =
+            (points.is_some() && pts_win.is_none()) || (window.is_some() && win.is_none());
+        let run = if need_magnus {
             let run = floquet(pot.as_ref(), args.order, &probes, args.tol, file).map_err(|e| {
                 match &win_err {
                     Some(w) => UserError {
@@ -393,10 +407,23 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
         }
         if let Some(pts) = &points {
             let mut arr = Vec::new();
-            text += "points:\n";
+            if let Some(w) = &pts_win {
+                text += &format!(
+                    "points: window monodromy ({} blocks × {} Chebyshev points, tail {:.1e})\n",
+                    w.blocks(),
+                    w.points(),
+                    w.interpolation_tail()
+                );
+            } else {
+                text += "points:\n";
+            }
             for &l in pts {
-                let mono = &run.as_ref().expect("Magnus is run for points").mono;
-                let p = mono.analyse(l).map_err(|e| UserError::file(file, e))?;
+                let map: &dyn FloquetMap = match (&pts_win, &run) {
+                    (Some(w), _) => w,
+                    (None, Some(r)) => &r.mono,
+                    (None, None) => unreachable!("Magnus is run when there is no window"),
+                };
+                let p = map.analyse(l).map_err(|e| UserError::file(file, e))?;
                 let taus: Vec<String> = p
                     .multipliers
                     .iter()
@@ -419,6 +446,14 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
                 }));
             }
             out.insert("points".into(), json!(arr));
+            out.insert(
+                "points_monodromy".into(),
+                json!(if pts_win.is_some() {
+                    "window"
+                } else {
+                    "magnus"
+                }),
+            );
         }
     }
 

@@ -120,6 +120,35 @@ fn pseudo_mathieu_against_the_mpmath_monodromy() {
     }
 }
 
+/// Far up the spectrum, λ ∈ [1e6 + 500, 1e6 + 502] (A = 2), where Magnus 6 at 1e-13 runs out
+/// of steps: the window monodromy against the 40-digit reference. Computed in the balanced
+/// variables (ψ, ψ'/s), s ≈ √λ, it is good to 9.1e-13; without the balancing the rounding
+/// in the small entries grew like λ and the error was 1.2e-8 (Magnus too: 9e-8 at 2.5e5).
+/// The bound 1e-11 is about what the rounding of the period π alone can cause at such λ
+/// (2e-11 at λ = 2.5e5, from the mpmath monodromy over [0, fl(π)]).
+#[test]
+fn far_up_the_spectrum_against_the_mpmath_monodromy() {
+    let refs = reference();
+    let u = PseudoMathieu { a: 2.0 };
+    let win = WindowMonodromy::new(&u, 1e6 + 500.0, 1e6 + 502.0).unwrap();
+    let mut worst = 0.0f64;
+    let mut count = 0;
+    for r in refs.iter().filter(|r| r.a == 2.0) {
+        let m = win.matrix(r.lambda).unwrap();
+        let e = CMat::from_fn(4, 4, |i, j| Complex64::new(r.matrix[i][j], 0.0));
+        worst = worst.max((&m - &e).norm() / e.norm());
+        count += 1;
+    }
+    assert_eq!(count, 5);
+    eprintln!(
+        "λ ≈ 1e6: {} blocks × {} points, substep change {:.1e}: matrix {worst:.1e}",
+        win.blocks(),
+        win.points(),
+        win.substep_change()
+    );
+    assert!(worst < 1e-11, "{worst:e}");
+}
+
 /// Random symmetric trigonometric potentials, d = 2, 3, 4: the window monodromy agrees with
 /// Magnus 6 converged to 1e-14 (step doubling) at random λ of the window, and both ends.
 /// Both are accurate to a few 1e-14 of ‖M‖; the bound 1e-12 leaves room for the growth of
@@ -295,4 +324,23 @@ fn bad_windows_and_potentials_are_refused() {
             Err(FloquetError::OutsideWindow { .. })
         ));
     }
+}
+
+/// Magnus 6 per λ far up the spectrum: with the exponentials and products taken in the
+/// balanced variables it reaches the mpmath monodromy at λ ≈ 1e6 + 500 (65536 steps, phase
+/// 0.05 per step) to 1.7e-13; unbalanced it was stuck at 4.3e-8 whatever the step count. The bound
+/// 1e-11 as in the window test (the rounding of the period).
+#[test]
+fn balanced_magnus_far_up_the_spectrum() {
+    let refs = reference();
+    let u = PseudoMathieu { a: 2.0 };
+    let mono = Monodromy::new(&u, MagnusOrder::Six, 65536).unwrap();
+    let mut worst = 0.0f64;
+    for r in refs.iter().filter(|r| r.a == 2.0).take(2) {
+        let m = mono.matrix(Complex64::new(r.lambda, 0.0));
+        let e = CMat::from_fn(4, 4, |i, j| Complex64::new(r.matrix[i][j], 0.0));
+        worst = worst.max((&m - &e).norm() / e.norm());
+    }
+    eprintln!("Magnus 6, 65536 steps, λ ≈ 1e6: {worst:.1e}");
+    assert!(worst < 1e-11, "{worst:e}");
 }

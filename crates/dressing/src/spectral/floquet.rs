@@ -5,7 +5,8 @@
 //! potential is sampled once at the Gauss nodes of every step, and since A is affine in λ the
 //! Magnus exponent of every step is a polynomial in λ (degree 1 for order 4, 3 for order 6)
 //! whose matrix coefficients are computed once: each further λ costs one 2d×2d exponential
-//! and one product per step.
+//! and one product per step. The exponentials and products are taken in the balanced
+//! variables (ψ, ψ'/s), s ≈ √|λ| a power of two ([`scale_blocks`]).
 //!
 //! For real symmetric U and real λ the monodromy is real symplectic,
 //! `M⁻¹ = −𝕁Mᵀ𝕁` with `𝕁 = [[0, I], [−I, 0]]`. Its multipliers come in pairs τ, 1/τ, and the
@@ -439,16 +440,19 @@ fn block_fixed<const N: usize>(
     lambda: f64,
 ) -> nalgebra::SMatrix<f64, N, N> {
     type M<const N: usize> = nalgebra::SMatrix<f64, N, N>;
+    let s = balance(lambda);
     let mut m = M::<N>::identity();
     let mut om = M::<N>::zeros();
-    for s in steps {
-        om.copy_from(&s[s.len() - 1]);
-        for c in s.iter().rev().skip(1) {
+    for st in steps {
+        om.copy_from(&st[st.len() - 1]);
+        for c in st.iter().rev().skip(1) {
             om *= lambda;
             om += c;
         }
+        scale_blocks(&mut om, N / 2, s);
         m = expm_fixed(&om) * m;
     }
+    scale_blocks(&mut m, N / 2, 1.0 / s);
     m
 }
 
@@ -458,17 +462,52 @@ fn block_dyn(
     lambda: f64,
     n: usize,
 ) -> nalgebra::DMatrix<f64> {
+    let s = balance(lambda);
     let mut m = nalgebra::DMatrix::<f64>::identity(n, n);
     let mut om = nalgebra::DMatrix::<f64>::zeros(n, n);
-    for s in steps {
-        om.copy_from(&s[s.len() - 1]);
-        for c in s.iter().rev().skip(1) {
+    for st in steps {
+        om.copy_from(&st[st.len() - 1]);
+        for c in st.iter().rev().skip(1) {
             om *= lambda;
             om += c;
         }
+        scale_blocks(&mut om, n / 2, s);
         m = expm_real(&om) * m;
     }
+    scale_blocks(&mut m, n / 2, 1.0 / s);
     m
+}
+
+/// The balancing factor for λ: the power of two nearest `√max(1, |λ|)`, the ratio of the
+/// scales of ψ' and ψ (ψ ~ e^{±i√λ x}).
+pub fn balance(lambda: f64) -> f64 {
+    let l = lambda.abs().max(1.0);
+    if !l.is_finite() {
+        return 1.0;
+    }
+    2f64.powi((0.5 * l.log2()).round() as i32)
+}
+
+/// The similarity `X ↦ T⁻¹XT`, `T = diag(I, sI)` (d×d blocks): the top-right block times s,
+/// the bottom-left one over s. In the variables (ψ, ψ'/s) with s ≈ √|λ| the entries of the
+/// propagators have comparable sizes, so rounding stays relative to each entry instead of
+/// growing like λ in the small ones (for |λ| = 2.5e5 the unbalanced products lost 9e-8 of
+/// M against a 40-digit reference). s is a power of two: the scaling is exact.
+pub fn scale_blocks<R, C, S>(m: &mut nalgebra::Matrix<f64, R, C, S>, d: usize, s: f64)
+where
+    R: nalgebra::Dim,
+    C: nalgebra::Dim,
+    S: nalgebra::StorageMut<f64, R, C>,
+{
+    if s == 1.0 {
+        return;
+    }
+    for i in 0..d {
+        for j in 0..d {
+            m[(i, d + j)] *= s;
+            m[(d + i, j)] /= s;
+        }
+    }
 }
 
 /// A fixed-size matrix as a dynamic one.

@@ -20,18 +20,26 @@
 //! extrapolation, `(64 S_{2m} − S_m)/63` (Magnus 6 is symmetric, so its error expands in h⁶,
 //! h⁸, …); m is doubled until the extrapolants from (m/2, m) and (m, 2m) substeps agree to
 //! 1e-14 at both ends of the window, so the one used is accurate to about 1e-14/255 (or
-//! until the agreement stops improving, below 1e-11: the rounding floor of long products
-//! at large |λ|, reported by [`WindowMonodromy::substep_change`]). P is doubled from 16
-//! until the last Chebyshev coefficients of every block are at rounding level (below 2e-15
-//! of the largest, or no longer shrinking under doubling while below 1e-13), else B is
-//! doubled.
+//! until the agreement stops improving, below 1e-9: the rounding floor of long products
+//! at large |λ|, 1.5e-11 at λ ~ 1e6, reported by [`WindowMonodromy::substep_change`]). P is
+//! doubled from 16 until the last Chebyshev coefficients of every block are at the level of
+//! the samples' errors (below 2e-15 of the largest, or 4 times the substep change, or no
+//! longer shrinking under doubling while below 1e-13 or 100 times the substep change), else B
+//! is doubled.
+//!
+//! Everything is computed in the balanced variables (ψ, ψ'/s), s the power of two nearest
+//! √Λ, where the entries of the propagators have comparable sizes; M is scaled back exactly at
+//! the end. Unbalanced, the rounding of the small entries grows like λ (1.2e-8 of M at
+//! λ = 1e6, against 9.1e-13 balanced; tests/spectral_window.rs).
 //!
 //! Real potentials and real λ only: the monodromy is then real, and the Floquet analysis of
 //! [`crate::spectral::floquet::analyse`] applies unchanged.
 
 use crate::linalg::CMat;
 use crate::ode::magnus::{expm_fixed, MagnusOrder};
-use crate::spectral::floquet::{self, dyn_of, FloquetError, FloquetMap, FloquetPoint, Monodromy};
+use crate::spectral::floquet::{
+    self, dyn_of, scale_blocks, FloquetError, FloquetMap, FloquetPoint, Monodromy,
+};
 use crate::spectral::Potential;
 use nalgebra::{DMatrix, SMatrix};
 use num_complex::Complex64;
@@ -48,9 +56,9 @@ const TAIL_TOL: f64 = 2e-15;
 /// The largest tail (or substep change) accepted as a rounding plateau (P or m doubled without
 /// improvement).
 const PLATEAU_MAX: f64 = 1e-13;
-/// The largest substep change accepted as a rounding plateau (at λ ~ 1e4 the floor of a
-/// Magnus product over a period is a few 1e-13).
-const SUBSTEP_PLATEAU_MAX: f64 = 1e-11;
+/// The largest substep change accepted as a rounding plateau (the floor of a Magnus product
+/// over a period: a few 1e-13 at λ ~ 1e4, 1.5e-11 at λ ~ 1e6).
+const SUBSTEP_PLATEAU_MAX: f64 = 1e-9;
 /// Agreement of successive Richardson extrapolants that stops the refinement of substeps.
 const SUBSTEP_TOL: f64 = 1e-14;
 
@@ -78,6 +86,8 @@ pub struct WindowMonodromy {
     coeffs: Coeffs,
     tail: f64,
     substep_change: f64,
+    /// The balancing power of two: blocks are stored for (ψ, ψ'/scale).
+    scale: f64,
 }
 
 impl WindowMonodromy {
@@ -107,6 +117,8 @@ impl WindowMonodromy {
             umax = umax.max(buf.norm());
         }
         let big_lambda = lo.abs().max(hi.abs()) + umax + 1.0;
+        // everything is computed in the balanced variables (ψ, ψ'/scale), scale ≈ √Λ
+        let scale = floquet::balance(big_lambda);
         let blocks_needed = (period * big_lambda.sqrt() / BLOCK_PHASE).ceil();
         // (NaN cannot happen: Λ ≥ 1 and T > 0 are finite)
         if blocks_needed > MAX_BLOCKS as f64 {
@@ -130,9 +142,9 @@ impl WindowMonodromy {
             let mut change = 0.0f64;
             for l in [lo, hi] {
                 let (s_half, s_one, s_two) = (
-                    half.blocks(l, blocks)?,
-                    one.blocks(l, blocks)?,
-                    two.blocks(l, blocks)?,
+                    half.blocks(l, blocks, scale)?,
+                    one.blocks(l, blocks, scale)?,
+                    two.blocks(l, blocks, scale)?,
                 );
                 change = crate::linalg::nan_max(
                     change,
@@ -147,6 +159,7 @@ impl WindowMonodromy {
                     coarse: one,
                     fine: two,
                     blocks,
+                    scale,
                 };
                 break (2 * m, change, e);
             }
@@ -166,6 +179,9 @@ impl WindowMonodromy {
         let center = 0.5 * (lo + hi);
         let radius = 0.5 * (hi - lo);
         let mut last_tail = f64::INFINITY;
+        // the samples carry the setup's error: the tail cannot fall below it
+        let tail_tol = TAIL_TOL.max(4.0 * substep_change);
+        let plateau_max = PLATEAU_MAX.max(100.0 * substep_change);
         loop {
             let mut points = 16;
             // the previous (coarser) interpolant: accepted when doubling P no longer
@@ -193,12 +209,12 @@ impl WindowMonodromy {
                         change: tail,
                     });
                 }
-                let accepted = if tail <= TAIL_TOL {
+                let accepted = if tail <= tail_tol {
                     Some((points, coeffs, tail))
                 } else {
                     let plateau = previous
                         .as_ref()
-                        .is_some_and(|prev| prev.2 <= PLATEAU_MAX && tail > prev.2 / 4.0);
+                        .is_some_and(|prev| prev.2 <= plateau_max && tail > prev.2 / 4.0);
                     if plateau {
                         previous.take()
                     } else {
@@ -219,6 +235,7 @@ impl WindowMonodromy {
                         coeffs: pack(coeffs, 2 * d),
                         tail,
                         substep_change,
+                        scale,
                     });
                 }
                 points *= 2;
@@ -244,6 +261,7 @@ impl WindowMonodromy {
                 coarse: Steps::new(u, period, blocks * substeps / 2)?,
                 fine: Steps::new(u, period, blocks * substeps)?,
                 blocks,
+                scale,
             };
         }
     }
@@ -309,7 +327,7 @@ impl WindowMonodromy {
     /// The real monodromy M(λ), λ in the window.
     pub fn matrix_real(&self, lambda: f64) -> Result<DMatrix<f64>, FloquetError> {
         let t = self.check(lambda)?.clamp(-1.0, 1.0);
-        Ok(match &self.coeffs {
+        let mut m = match &self.coeffs {
             Coeffs::Four(c) => dyn_of(&product_fixed::<4>(c, self.points, t)),
             Coeffs::Six(c) => dyn_of(&product_fixed::<6>(c, self.points, t)),
             Coeffs::Dyn(c) => {
@@ -323,7 +341,9 @@ impl WindowMonodromy {
                 }
                 m.expect("at least one block")
             }
-        })
+        };
+        scale_blocks(&mut m, self.d, 1.0 / self.scale);
+        Ok(m)
     }
 
     /// The monodromy M(λ) as a complex matrix, λ in the window.
@@ -399,7 +419,8 @@ impl<const N: usize> FixedSteps<N> {
         })
     }
 
-    fn blocks(&self, lambda: f64, blocks: usize) -> Vec<DMatrix<f64>> {
+    /// The block propagators at λ in the balanced variables (ψ, ψ'/scale).
+    fn blocks(&self, lambda: f64, blocks: usize, scale: f64) -> Vec<DMatrix<f64>> {
         let d = N / 2;
         let per = self.a_mid.len() / blocks;
         let comm = |a: &SMatrix<f64, N, N>, b: &SMatrix<f64, N, N>| a * b - b * a;
@@ -416,8 +437,9 @@ impl<const N: usize> FixedSteps<N> {
                     let c1 = comm(&alpha1, alpha2);
                     let c2 = comm(&alpha1, &(alpha3 * 2.0 + c1)) * (-1.0 / 60.0);
                     let left = alpha1 * -20.0 - alpha3 + c1;
-                    let omega =
+                    let mut omega =
                         alpha1 + alpha3 / 12.0 + comm(&left, &(alpha2 + c2)) * (1.0 / 240.0);
+                    scale_blocks(&mut omega, d, scale);
                     m = expm_fixed(&omega) * m;
                 }
                 dyn_of(&m)
@@ -443,12 +465,24 @@ impl Steps {
         })
     }
 
-    /// The propagators of `blocks` equal consecutive parts of the period at λ.
-    fn blocks(&self, lambda: f64, blocks: usize) -> Result<Vec<DMatrix<f64>>, FloquetError> {
+    /// The propagators of `blocks` equal consecutive parts of the period at λ, in the
+    /// balanced variables (ψ, ψ'/scale).
+    fn blocks(
+        &self,
+        lambda: f64,
+        blocks: usize,
+        scale: f64,
+    ) -> Result<Vec<DMatrix<f64>>, FloquetError> {
         match self {
-            Steps::Four(s) => Ok(s.blocks(lambda, blocks)),
-            Steps::Six(s) => Ok(s.blocks(lambda, blocks)),
-            Steps::Dyn(m) => m.block_propagators(lambda, blocks),
+            Steps::Four(s) => Ok(s.blocks(lambda, blocks, scale)),
+            Steps::Six(s) => Ok(s.blocks(lambda, blocks, scale)),
+            Steps::Dyn(m) => {
+                let mut b = m.block_propagators(lambda, blocks)?;
+                for x in &mut b {
+                    scale_blocks(x, m.dim(), scale);
+                }
+                Ok(b)
+            }
         }
     }
 }
@@ -467,13 +501,14 @@ struct Extrapolation {
     coarse: Steps,
     fine: Steps,
     blocks: usize,
+    scale: f64,
 }
 
 impl Extrapolation {
     fn at(&self, lambda: f64) -> Result<Vec<DMatrix<f64>>, FloquetError> {
         Ok(richardson(
-            &self.fine.blocks(lambda, self.blocks)?,
-            &self.coarse.blocks(lambda, self.blocks)?,
+            &self.fine.blocks(lambda, self.blocks, self.scale)?,
+            &self.coarse.blocks(lambda, self.blocks, self.scale)?,
         ))
     }
 }
