@@ -8,7 +8,7 @@ use dressing::ode::magnus::MagnusOrder;
 use dressing::spectral::algebraic::AlgebraicSpectrum;
 use dressing::spectral::bands::{band_structure_with_progress, BandOptions, BandStructure};
 use dressing::spectral::discrete::{galerkin_levels, oscillator_levels, GalerkinOptions, Level};
-use dressing::spectral::floquet::{FloquetMap, Monodromy};
+use dressing::spectral::floquet::{point_multiplicity, FloquetMap, Monodromy};
 use dressing::spectral::solution::SolutionPotential;
 use dressing::spectral::window::WindowMonodromy;
 use dressing::spectral::Potential;
@@ -300,16 +300,19 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
         out.insert("potential".into(), json!(desc));
         out.insert("period".into(), json_num(pot.period().unwrap_or(f64::NAN)));
         text += &format!("{desc}\n");
-        // Floquet data at points: the window monodromy over their range where it applies
-        // (it reaches |λ| ~ 1e6 and beyond, where Magnus at 1e-13 runs out of steps)
-        let pts_win = points
+        // Floquet data at points: a window monodromy around each point where it applies
+        // (it reaches |λ| ~ 1e6 and beyond, where Magnus at 1e-13 runs out of steps; one
+        // window per point keeps each as accurate as a narrow window is)
+        let pts_win: Option<Vec<WindowMonodromy>> = points
             .as_ref()
             .filter(|_| scan == "window" && args.tol >= 1e-13 && pot.is_real())
             .and_then(|p| {
-                let lo = p.iter().cloned().fold(f64::INFINITY, f64::min);
-                let hi = p.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-                let pad = 1e-6 * lo.abs().max(hi.abs()).max(1.0);
-                WindowMonodromy::new(pot.as_ref(), lo - pad, hi + pad).ok()
+                p.iter()
+                    .map(|&l| {
+                        let pad = 1e-6 * l.abs().max(1.0);
+                        WindowMonodromy::new(pot.as_ref(), l - pad, l + pad).ok()
+                    })
+                    .collect()
             });
         let need_magnus =
             (points.is_some() && pts_win.is_none()) || (window.is_some() && win.is_none());
@@ -409,21 +412,22 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
             let mut arr = Vec::new();
             if let Some(w) = &pts_win {
                 text += &format!(
-                    "points: window monodromy ({} blocks × {} Chebyshev points, tail {:.1e})\n",
-                    w.blocks(),
-                    w.points(),
-                    w.interpolation_tail()
+                    "points: window monodromies about each λ ({} blocks at most)\n",
+                    w.iter().map(|w| w.blocks()).max().unwrap_or(0)
                 );
             } else {
                 text += "points:\n";
             }
-            for &l in pts {
+            for (k, &l) in pts.iter().enumerate() {
                 let map: &dyn FloquetMap = match (&pts_win, &run) {
-                    (Some(w), _) => w,
+                    (Some(w), _) => &w[k],
                     (None, Some(r)) => &r.mono,
                     (None, None) => unreachable!("Magnus is run when there is no window"),
                 };
-                let p = map.analyse(l).map_err(|e| UserError::file(file, e))?;
+                let mut p = map.analyse(l).map_err(|e| UserError::file(file, e))?;
+                // at a single point, a Lyapunov value touching ±1 (an edge or a closed gap)
+                // counts as in the band
+                p.multiplicity = point_multiplicity(&p);
                 let taus: Vec<String> = p
                     .multipliers
                     .iter()

@@ -569,15 +569,19 @@ a = 3
 
 #[test]
 fn spectrum_at_points_reports_multipliers() {
-    // (λ = 10 would be a closed gap of A = 3: n = 2, 5 + √(16 + 9))
+    // λ = 0 and 10 are closed gaps of A = 3 (n = 2: 5 ∓ √(16 + 9)), inside bands of
+    // multiplicity 2 and 4: a point there has the band's multiplicity, whichever side of ±1
+    // rounding puts the touching Lyapunov value
     let v = spectrum_json(
         &root().join("examples/potential-pseudo-mathieu.toml"),
-        &["--at", "0,9"],
+        &["--at", "0,9,10"],
     );
     let pts = v["points"].as_array().unwrap();
-    assert_eq!(pts.len(), 2);
+    assert_eq!(pts.len(), 3);
     assert_eq!(pts[0]["multiplicity"], 2);
     assert_eq!(pts[1]["multiplicity"], 4);
+    assert_eq!(pts[2]["multiplicity"], 4);
+    assert_eq!(v["points_monodromy"], "window");
     for p in pts {
         assert_eq!(p["multipliers"].as_array().unwrap().len(), 4);
     }

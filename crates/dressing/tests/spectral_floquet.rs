@@ -125,6 +125,37 @@ fn mathieu_multiplicity(a: f64, lambda: f64) -> usize {
     2 * (zp > 0.0) as usize + 2 * (zm > 0.0) as usize
 }
 
+/// At a closed gap itself, λ = n² + 1 ± √(4n² + A²) (a Lyapunov value touching ±1 without
+/// crossing), the point multiplicity is that of the band around it, although the computed
+/// Δ_k is off ±1 by up to 8e-13 (Magnus converged to 1e-13) on either side.
+#[test]
+fn point_multiplicity_at_a_closed_gap_is_the_band_multiplicity() {
+    use dressing::spectral::floquet::point_multiplicity;
+    for a in [1.0, 2.0, 3.0] {
+        let u = PseudoMathieu { a };
+        let (mono, _) = Monodromy::converged(&u, MagnusOrder::Six, &[-5.0, 60.0], 1e-13).unwrap();
+        let mut checked = 0;
+        for n in 1..6 {
+            let n = n as f64;
+            let s = (4.0 * n * n + a * a).sqrt();
+            for l in [n * n + 1.0 - s, n * n + 1.0 + s] {
+                let around = mathieu_multiplicity(a, l - 1e-3);
+                if around == 0 || around != mathieu_multiplicity(a, l + 1e-3) {
+                    continue; // not inside a band
+                }
+                let p = mono.analyse(l).unwrap();
+                assert_eq!(
+                    point_multiplicity(&p),
+                    around,
+                    "A = {a}, closed gap λ = {l}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked >= 5, "A = {a}: {checked}");
+    }
+}
+
 #[test]
 fn pseudo_mathieu_multiplicities_follow_chareq() {
     for a in [1.0, 2.0, 3.0] {

@@ -327,13 +327,18 @@ impl WindowMonodromy {
     /// The real monodromy M(λ), λ in the window.
     pub fn matrix_real(&self, lambda: f64) -> Result<DMatrix<f64>, FloquetError> {
         let t = self.check(lambda)?.clamp(-1.0, 1.0);
+        // the blocks are stored balanced for the window's scale; the product is taken
+        // balanced for λ (exact rescaling by a power of two)
+        let s_lambda = floquet::balance(lambda);
+        let rho = s_lambda / self.scale;
         let mut m = match &self.coeffs {
-            Coeffs::Four(c) => dyn_of(&product_fixed::<4>(c, self.points, t)),
-            Coeffs::Six(c) => dyn_of(&product_fixed::<6>(c, self.points, t)),
+            Coeffs::Four(c) => dyn_of(&product_fixed::<4>(c, self.points, t, rho)),
+            Coeffs::Six(c) => dyn_of(&product_fixed::<6>(c, self.points, t, rho)),
             Coeffs::Dyn(c) => {
                 let mut m: Option<DMatrix<f64>> = None;
                 for block in c.chunks(self.points) {
-                    let s = clenshaw_dyn(block, t);
+                    let mut s = clenshaw_dyn(block, t);
+                    scale_blocks(&mut s, self.d, rho);
                     m = Some(match m {
                         None => s,
                         Some(acc) => s * acc,
@@ -342,7 +347,7 @@ impl WindowMonodromy {
                 m.expect("at least one block")
             }
         };
-        scale_blocks(&mut m, self.d, 1.0 / self.scale);
+        scale_blocks(&mut m, self.d, 1.0 / s_lambda);
         Ok(m)
     }
 
@@ -579,15 +584,23 @@ fn clenshaw_fixed<const N: usize>(c: &[SMatrix<f64, N, N>], t: f64) -> SMatrix<f
     c[0] + b1 * t - b2
 }
 
+/// The product of the blocks at t, each first rebalanced by the exact power of two `rho`
+/// (from the window's scale to the one of λ).
 fn product_fixed<const N: usize>(
     c: &[SMatrix<f64, N, N>],
     points: usize,
     t: f64,
+    rho: f64,
 ) -> SMatrix<f64, N, N> {
+    let block = |b: &[SMatrix<f64, N, N>]| {
+        let mut s = clenshaw_fixed(b, t);
+        scale_blocks(&mut s, N / 2, rho);
+        s
+    };
     let mut blocks = c.chunks(points);
-    let mut m = clenshaw_fixed(blocks.next().expect("at least one block"), t);
-    for block in blocks {
-        m = clenshaw_fixed(block, t) * m;
+    let mut m = block(blocks.next().expect("at least one block"));
+    for b in blocks {
+        m = block(b) * m;
     }
     m
 }
