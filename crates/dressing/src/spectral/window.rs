@@ -9,7 +9,7 @@
 //! `(T/B)·√Λ` of a block stays near 2.5 (Λ bounds `|λ − U|` on the window), P ≈ 16–32
 //! reaches rounding level. Then `M(λ) = S_{B−1}(λ) ⋯ S_0(λ)` costs, per λ, B Clenshaw sums
 //! and B − 1 products of 2d×2d matrices and no exponential: for the 2×2 pseudo-Mathieu
-//! potential 0.44 µs after a 3.8 ms setup, with relative matrix error 2.1e-14 against a
+//! potential 0.55 µs after a 3.9 ms setup, with relative matrix error 2.0e-14 against a
 //! 40-digit reference (BENCHMARKS.md), against one 4×4 exponential per Magnus step in
 //! [`crate::spectral::floquet::Monodromy`].
 //!
