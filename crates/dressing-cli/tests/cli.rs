@@ -937,23 +937,29 @@ fn named_problem_errors() {
 
 // ---- darboux ----
 
-#[test]
-fn darboux_writes_an_isospectral_problem_file() {
-    let dir = tempfile::tempdir().unwrap();
+/// The pseudo-Mathieu source (A = 1) in `dir`, and the path for the transformed file.
+fn darboux_files(dir: &Path) -> (PathBuf, PathBuf) {
     let src = write(
-        dir.path(),
+        dir,
         "pm.toml",
         "[potential]\nname = \"pseudo-mathieu\"\nA = 1\n",
     );
-    let out = dir.path().join("dt.toml");
-    let o = run(&[
-        "darboux",
-        src.to_str().unwrap(),
-        "--beta",
-        "-1",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    (src, dir.join("dt.toml"))
+}
+
+/// `dressing darboux SRC --beta BETA [extra] --out OUT`.
+fn darboux(src: &Path, beta: &str, extra: &[&str], out: &Path) -> Output {
+    let mut a = vec!["darboux", src.to_str().unwrap(), "--beta", beta];
+    a.extend_from_slice(extra);
+    a.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    run(&a)
+}
+
+#[test]
+fn darboux_writes_an_isospectral_problem_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let (src, out) = darboux_files(dir.path());
+    let o = darboux(&src, "-1", &[], &out);
     assert_eq!(
         o.status.code(),
         Some(0),
@@ -980,34 +986,13 @@ fn darboux_writes_an_isospectral_problem_file() {
 #[test]
 fn darboux_refuses_a_beta_inside_the_spectrum() {
     let dir = tempfile::tempdir().unwrap();
-    let src = write(
-        dir.path(),
-        "pm.toml",
-        "[potential]\nname = \"pseudo-mathieu\"\nA = 1\n",
-    );
-    let out = dir.path().join("dt.toml");
-    let o = run(&[
-        "darboux",
-        src.to_str().unwrap(),
-        "--beta",
-        "1",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (src, out) = darboux_files(dir.path());
+    let o = darboux(&src, "1", &[], &out);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_user_error(o.status.code().unwrap(), &err, &["pm.toml", "β = 1"]);
     assert!(!out.exists());
     for n in ["3", "100000000"] {
-        let o = run(&[
-            "darboux",
-            src.to_str().unwrap(),
-            "--beta",
-            "-1",
-            "--samples",
-            n,
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = darboux(&src, "-1", &["--samples", n], &out);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_user_error(o.status.code().unwrap(), &err, &["option `--samples`", n]);
         assert!(!out.exists());
