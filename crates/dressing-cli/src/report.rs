@@ -13,7 +13,7 @@ use dressing::chain::{Chain, ChainState};
 use dressing::exact::example1::{top3d, BandFormula, Top2d};
 use dressing::exact::example2::{self, disc_levels, OscillatorChain};
 use dressing::exact::example3::{Soliton, SolitonBranch};
-use dressing::lax::{chain_invariants, top_invariants};
+use dressing::lax::{chain_invariants, top_invariants, Invariant};
 use dressing::linalg::CMat;
 use dressing::ode::magnus::MagnusOrder;
 use dressing::ode::{Control, Dop853, Dop853Options};
@@ -386,11 +386,7 @@ fn top3d_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
     let s1 = top.unpack(&y1);
     let i0 = top_invariants(&top, &s, true);
     let i1 = top_invariants(&top, &s1, true);
-    let drift = i0
-        .iter()
-        .zip(&i1)
-        .map(|(a, b)| a.change_vs_size(b.value))
-        .fold(0.0, dressing::linalg::nan_max);
+    let drift = invariants_drift(&i0, &i1);
     out.push(Claim {
         id: "top3d-invariants",
         section: "example1-3d",
@@ -484,6 +480,14 @@ fn soliton_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
         tolerance: 1e-12,
     });
     Ok(())
+}
+
+/// Largest change of the invariants `i1` from `i0`, each relative to the size of its terms.
+fn invariants_drift(i0: &[Invariant], i1: &[Invariant]) -> f64 {
+    i0.iter()
+        .zip(i1)
+        .map(|(a, b)| a.change_vs_size(b.value))
+        .fold(0.0, dressing::linalg::nan_max)
 }
 
 /// Largest change of a packed state: a drift claim only means something if the state moved.
@@ -592,11 +596,7 @@ fn chain_claims(out: &mut Vec<Claim>) -> Result<(), UserError> {
     .y;
     let i0 = chain_invariants(&c3, alpha, 0.0, &s, true);
     let i1 = chain_invariants(&c3, alpha, 1.0, &ChainState::unpack(3, &y1), true);
-    let drift = i0
-        .iter()
-        .zip(&i1)
-        .map(|(a, b)| a.change_vs_size(b.value))
-        .fold(0.0, dressing::linalg::nan_max);
+    let drift = invariants_drift(&i0, &i1);
     out.push(Claim {
         id: "chain3-invariants",
         section: "chain",

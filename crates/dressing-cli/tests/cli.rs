@@ -31,6 +31,11 @@ fn run_ok(args: &[&str]) -> Output {
     o
 }
 
+/// Run, require exit status 0 and parse stdout as one JSON object.
+fn run_json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_slice(&run_ok(args).stdout).expect("one JSON object")
+}
+
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -667,7 +672,7 @@ fn spectrum_of_the_3d_top_uses_the_algebraic_route() {
 
 #[test]
 fn eigen_of_the_oscillator_example() {
-    let o = run(&[
+    let v = run_json(&[
         "eigen",
         root()
             .join("examples/potential-oscillator.toml")
@@ -677,13 +682,6 @@ fn eigen_of_the_oscillator_example() {
         "8",
         "--json",
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let levels = v["levels"].as_array().unwrap();
     for (n, l) in levels.iter().enumerate() {
         // (disc): 2nα with α = 1, each level double
@@ -834,7 +832,7 @@ fn splitting_methods_keep_the_casimirs_of_the_top() {
 #[test]
 fn isospectral_method_keeps_spec_b() {
     let p = root().join("examples/chain-jordan.toml");
-    let o = run(&[
+    let v = run_json(&[
         "simulate",
         p.to_str().unwrap(),
         "--method",
@@ -843,13 +841,6 @@ fn isospectral_method_keeps_spec_b() {
         "0.01",
         "--json",
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let names = v["invariants"]["names"].as_array().unwrap();
     let drift = v["invariants"]["max_rel_drift"].as_array().unwrap();
     for (n, d) in names.iter().zip(drift) {

@@ -22,7 +22,7 @@
 //! [`DarbouxSequence`] iterates (ALLA): `L_{n+1} = L̃_n`, with (ufbn), (fbx) and the zero
 //! curvature form (FU) with the matrices (UFf) available as residuals.
 
-use crate::linalg::{commutator, CMat};
+use crate::linalg::{block_matrix, commutator, CMat};
 use crate::ode::{Control, DenseSolution, Dop853, Dop853Options, OdeError};
 use crate::spectral::Potential;
 use num_complex::Complex64;
@@ -689,47 +689,21 @@ pub fn diagonal_lambda(betas: &[Complex64]) -> CMat {
 /// `Û_n = [[0, I], [U_n − λI, 0]]`.
 pub fn u_hat(u: &CMat, lambda: Complex64) -> CMat {
     let d = u.nrows();
-    let mut m = CMat::zeros(2 * d, 2 * d);
-    for i in 0..d {
-        m[(i, d + i)] = Complex64::new(1.0, 0.0);
-        for j in 0..d {
-            m[(d + i, j)] = u[(i, j)];
-        }
-        m[(d + i, i)] -= lambda;
-    }
-    m
+    let (id, zero) = (CMat::identity(d, d), CMat::zeros(d, d));
+    block_matrix(&zero, &id, &(u - &id * lambda), &zero)
 }
 
 /// `F̂_n = [[F_n, I], [F_n² + B_n − λI, F_n]]` of (UFf).
 pub fn f_hat(f: &CMat, b: &CMat, lambda: Complex64) -> CMat {
-    let d = f.nrows();
-    let low = f * f + b - CMat::identity(d, d) * lambda;
-    let mut m = CMat::zeros(2 * d, 2 * d);
-    for i in 0..d {
-        m[(i, d + i)] = Complex64::new(1.0, 0.0);
-        for j in 0..d {
-            m[(i, j)] = f[(i, j)];
-            m[(d + i, d + j)] = f[(i, j)];
-            m[(d + i, j)] = low[(i, j)];
-        }
-    }
-    m
+    let id = CMat::identity(f.nrows(), f.nrows());
+    block_matrix(f, &id, &(f * f + b - &id * lambda), f)
 }
 
 /// `F̂'_n` from F'_n and `B'_n = [B_n, F_n]` (ufbn):
 /// `[[F', 0], [F'F + FF' + B', F']]`.
 pub fn f_hat_derivative(f: &CMat, df: &CMat, db: &CMat) -> CMat {
-    let d = f.nrows();
-    let low = df * f + f * df + db;
-    let mut m = CMat::zeros(2 * d, 2 * d);
-    for i in 0..d {
-        for j in 0..d {
-            m[(i, j)] = df[(i, j)];
-            m[(d + i, d + j)] = df[(i, j)];
-            m[(d + i, j)] = low[(i, j)];
-        }
-    }
-    m
+    let zero = CMat::zeros(f.nrows(), f.nrows());
+    block_matrix(df, &zero, &(df * f + f * df + db), df)
 }
 
 /// A sequence of elementary DTs (ALLA): `L_n = −D² + U_n`, `A_n = D + F_n`,
@@ -861,34 +835,14 @@ impl DarbouxSequence {
 /// The block matrices (UFv) of the chain (vbx) in the variables (ufv) `U_n = 2V'_n`,
 /// `F_n = V_{n+1} − V_n`: `Û_n = [[V_n, I], [V'_n − V_n² − λI, −V_n]]`.
 pub fn u_hat_v(v: &CMat, dv: &CMat, lambda: Complex64) -> CMat {
-    let d = v.nrows();
-    let low = dv - v * v - CMat::identity(d, d) * lambda;
-    let mut m = CMat::zeros(2 * d, 2 * d);
-    for i in 0..d {
-        m[(i, d + i)] = Complex64::new(1.0, 0.0);
-        for j in 0..d {
-            m[(i, j)] = v[(i, j)];
-            m[(d + i, d + j)] = -v[(i, j)];
-            m[(d + i, j)] = low[(i, j)];
-        }
-    }
-    m
+    let id = CMat::identity(v.nrows(), v.nrows());
+    block_matrix(v, &id, &(dv - v * v - &id * lambda), &-v)
 }
 
 /// `F̂_n = [[V_{n+1}, I], [B_n − V_nV_{n+1} − λI, −V_n]]` of (UFv).
 pub fn f_hat_v(v: &CMat, v_next: &CMat, b: &CMat, lambda: Complex64) -> CMat {
-    let d = v.nrows();
-    let low = b - v * v_next - CMat::identity(d, d) * lambda;
-    let mut m = CMat::zeros(2 * d, 2 * d);
-    for i in 0..d {
-        m[(i, d + i)] = Complex64::new(1.0, 0.0);
-        for j in 0..d {
-            m[(i, j)] = v_next[(i, j)];
-            m[(d + i, d + j)] = -v[(i, j)];
-            m[(d + i, j)] = low[(i, j)];
-        }
-    }
-    m
+    let id = CMat::identity(v.nrows(), v.nrows());
+    block_matrix(v_next, &id, &(b - v * v_next - &id * lambda), &-v)
 }
 
 impl DarbouxSequence {

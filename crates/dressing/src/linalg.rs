@@ -140,6 +140,24 @@ fn fmt_complex(z: Complex64) -> String {
 // Constructors and norms
 // ---------------------------------------------------------------------------------------------
 
+/// The 2d×2d block matrix `[[a, b], [c, e]]` from four d×d blocks (the shape of the
+/// zero-curvature matrices (UFf), (UFv) and of the first-order form of `L = −D² + U`).
+///
+/// # Panics
+/// If the blocks are not all square of one size.
+pub fn block_matrix(a: &CMat, b: &CMat, c: &CMat, e: &CMat) -> CMat {
+    let d = a.nrows();
+    for m in [a, b, c, e] {
+        assert!(m.nrows() == d && m.ncols() == d, "blocks of one size d×d");
+    }
+    let mut m = CMat::zeros(2 * d, 2 * d);
+    m.view_mut((0, 0), (d, d)).copy_from(a);
+    m.view_mut((0, d), (d, d)).copy_from(b);
+    m.view_mut((d, 0), (d, d)).copy_from(c);
+    m.view_mut((d, d), (d, d)).copy_from(e);
+    m
+}
+
 /// `max(a, b)` that propagates NaN (unlike [`f64::max`], which drops it): for folding error
 /// measures, where a NaN must make the result NaN and fail every `≤ tol` test, never read as
 /// zero.
