@@ -193,14 +193,15 @@ fn random_potentials_agree_with_converged_magnus() {
 
 /// Wide windows, deep below the spectrum and far above it, and a narrow one: the block
 /// count follows √Λ (13, 126 and 4 blocks here) and the window monodromy agrees with Magnus 6
-/// converged to 1e-14. At |λ| ~ 1e4 both are at their rounding floor (the setup's substep
-/// refinement stops on a plateau near 2e-13; measured agreement 3.8e-13), hence 2e-12.
+/// converged to 1e-14. Measured 6.6e-14, 1.2e-13 and 6.6e-15 (in the balanced variables;
+/// unbalanced, [100, 10000] agreed to only 3.8e-13); the bounds leave a factor 5–10 for the
+/// step-count-dependent rounding of the Magnus reference at |λ| ~ 1e4.
 #[test]
 fn wide_and_narrow_windows_agree_with_converged_magnus() {
     let u = PseudoMathieu { a: 3.0 };
     for (lo, hi, bound) in [
         (-100.0, 10.0, 5e-13),
-        (100.0, 10000.0, 2e-12),
+        (100.0, 10000.0, 1e-12),
         (4.0, 4.001, 1e-13),
     ] {
         let win = WindowMonodromy::new(&u, lo, hi).unwrap();
