@@ -37,6 +37,9 @@ pub enum Error {
     /// Linear algebra: the Sylvester solve of (fbtop), (nondeg) ([`crate::linalg`]).
     #[error(transparent)]
     Linalg(#[from] crate::linalg::LinalgError),
+    /// The reductions (symf), (symherm), (vxx) ([`crate::reduction`]).
+    #[error(transparent)]
+    Reduction(#[from] crate::reduction::ReductionError),
     /// The structure-preserving integrators ([`crate::splitting`]).
     #[error(transparent)]
     Splitting(#[from] crate::splitting::SplittingError),

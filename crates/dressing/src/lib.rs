@@ -12,6 +12,8 @@
 //! - [`linalg`]: commutators, the Sylvester solve `CX + XC = R` behind (fbtop), (nondeg).
 //! - [`ode`]: our own integrators (DOP853 with dense output and events, RK4, Magnus 4/6).
 //! - [`chain`]: the period-one dressing chain (fbtop) and the period-N chain (fbx), (perN).
+//! - [`reduction`]: the symmetric and Hermitian reductions (symf), (symherm) and the
+//!   second-order form (vxx), (FB), (symv) of the chain.
 //! - [`top`]: the rigid body in a quadratic potential (Bog2) on so(d) ⋉ Sym(d), with its
 //!   reduction (redtop) to the chain and the body frame on SO(d).
 //! - [`satellite`]: the 3-D satellite equations (Bel) in vector form.
@@ -80,6 +82,7 @@ pub mod paper;
 pub mod poly;
 #[cfg(feature = "serde")]
 pub mod problem;
+pub mod reduction;
 pub mod satellite;
 pub mod simulate;
 pub mod special;

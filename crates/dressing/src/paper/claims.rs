@@ -137,7 +137,7 @@ pub const SECTIONS: [Section; 9] = [
 /// One group of claims: appends its claims.
 type Step = fn(&mut Vec<Claim>) -> Result<(), PaperError>;
 
-const STEPS: [Step; 10] = [
+const STEPS: [Step; 11] = [
     pseudo_mathieu_claims,
     top2d_claims,
     theorem2_claims,
@@ -148,6 +148,7 @@ const STEPS: [Step; 10] = [
     chain_claims,
     genus_claims,
     commuting_claims,
+    reduction_claims,
 ];
 
 /// Every claim, recomputed (about a second in release mode); `progress(done, total)` is
@@ -1041,6 +1042,158 @@ fn commuting_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
         computed: ClaimValue::Number(lemma),
         error: lemma,
         tolerance: 1e-13,
+    });
+    Ok(())
+}
+
+/// A fixed d×d real matrix with entries in (−1, 1) (a deterministic stand-in for random data).
+fn fixed(d: usize, seed: f64) -> CMat {
+    CMat::from_fn(d, d, |i, j| {
+        Complex64::new(
+            (seed * (1.0 + i as f64) + 0.37 * (j as f64 + 1.0).powi(2)).sin(),
+            0.0,
+        )
+    })
+}
+
+/// Integrate a system of [`crate::ode::OdeSystem`] over [0, x1] at rtol 1e-13.
+fn run_to<S: crate::ode::OdeSystem>(
+    sys: &mut S,
+    y0: &[f64],
+    x1: f64,
+) -> Result<Vec<f64>, PaperError> {
+    Ok(Dop853::new(Dop853Options {
+        rtol: 1e-13,
+        atol: 1e-15,
+        ..Dop853Options::default()
+    })
+    .solve(sys, 0.0, y0, x1, &mut [], |_| Control::Continue)
+    .map_err(|e| lib_err("DOP853", e))?
+    .y)
+}
+
+/// The symmetric and Hermitian reductions (symf), (symherm) and the second-order form (vxx),
+/// (FB), (symv), each for one fixed set of data in d = 3 or 4.
+fn reduction_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
+    use crate::lax::chain_potential;
+    use crate::reduction::{Reduction, VChain};
+    let i = Complex64::new(0.0, 1.0);
+    for (red, d, id) in [
+        (Reduction::Symmetric, 4, "reduction-symf"),
+        (Reduction::Hermitian, 3, "reduction-symherm"),
+    ] {
+        let a = fixed(d, 0.9);
+        let a = if red == Reduction::Hermitian {
+            &a + fixed(d, 1.7) * i
+        } else {
+            a
+        };
+        let q = a.qr().q();
+        let alpha = Complex64::new(0.4, 0.0);
+        red.check_parameters(&q, alpha)
+            .map_err(|e| lib_err(id, e))?;
+        let g = fixed(d, 2.3) * Complex64::new(0.15, 0.0);
+        let f = if red == Reduction::Hermitian {
+            let h = &g + fixed(d, 3.1) * (i * 0.15);
+            &h + h.adjoint()
+        } else {
+            &g + g.transpose()
+        };
+        let s0 = ChainState {
+            f,
+            b: CMat::zeros(d, d),
+        };
+        let mut ch = Chain::new(q, alpha).map_err(|e| lib_err(id, e))?;
+        let s1 = ChainState::unpack(d, &run_to(&mut ch, &s0.pack(), 1.0)?);
+        let (defect, _) = red.state_defect(&s1);
+        let df = ch.derivative(&s1).f;
+        let u = chain_potential(&s1.f, &df, &s1.b);
+        let pd = red.potential_defect(&u).unwrap_or(0.0);
+        let worst = crate::linalg::nan_max(defect, pd);
+        let (kind, adj) = if red == Reduction::Hermitian {
+            ("a unitary", "F = F*, U = U*")
+        } else {
+            ("an orthogonal", "F = Fᵀ, U = Uᵀ")
+        };
+        out.push(Claim {
+            id,
+            section: "chain",
+            label: red.label(),
+            statement: format!(
+                "The {d}×{d} chain with {kind} C and α = 0.4 keeps B = 0 and {adj} along \
+                 DOP853 over x ∈ [0, 1] while F moves by {:.2} (largest defect, relative).",
+                (&s1.f - &s0.f).norm()
+            ),
+            expected: ClaimValue::Number(0.0),
+            computed: ClaimValue::Number(worst),
+            error: worst,
+            // an invariant submanifold: the defect grows from rounding only, ≲ 1e-15 per
+            // step over ≲ 50 steps
+            tolerance: 1e-12,
+        });
+    }
+    // (vxx) → (FB) → (fbtop): two independent integrations agree
+    let d = 3;
+    let cm =
+        CMat::identity(d, d) * Complex64::new(1.5, 0.0) + fixed(d, 0.6) * Complex64::new(0.15, 0.0);
+    let mut vc = VChain::new(cm.clone()).map_err(|e| lib_err("(vxx)", e))?;
+    let (v0, dv0) = (
+        fixed(d, 1.3) * Complex64::new(0.4, 0.0),
+        fixed(d, 2.9) * Complex64::new(0.4, 0.0),
+    );
+    let y1 = run_to(&mut vc, &VChain::pack(&v0, &dv0), 1.0)?;
+    let (v1, dv1) = vc.unpack(&y1);
+    let mut ch = Chain::new(cm, Complex64::new(0.0, 0.0)).map_err(|e| lib_err("chain", e))?;
+    let s0 = vc.chain_state(&v0, &dv0);
+    let s1 = ChainState::unpack(d, &run_to(&mut ch, &s0.pack(), 1.0)?);
+    let image = vc.chain_state(&v1, &dv1);
+    let err =
+        ((&image.f - &s1.f).norm() + (&image.b - &s1.b).norm()) / (1.0 + s1.f.norm() + s1.b.norm());
+    // U = F² − F' + B from the chain against 2V' from (vxx), at x = 1
+    let u_chain = chain_potential(&s1.f, &ch.derivative(&s1).f, &s1.b);
+    let u_v = vc.potential(&dv1);
+    let err = err.max((&u_chain - &u_v).norm() / (1.0 + u_v.norm()));
+    out.push(Claim {
+        id: "reduction-vxx-fb",
+        section: "chain",
+        label: "(FB)",
+        statement: "A solution of (vxx) with a generic 3×3 C, mapped by (FB), is the solution of \
+                    (fbtop) with α = 0 from the mapped initial data: the two DOP853 integrations \
+                    agree at x = 1, and so do U = F² − F' + B and 2V' (largest relative difference)."
+            .to_string(),
+        expected: ClaimValue::Number(0.0),
+        computed: ClaimValue::Number(err),
+        error: err,
+        // two runs at rtol 1e-13, global errors ~1e-12 each, through a map of condition ≲ 4
+        tolerance: 1e-10,
+    });
+    // (symv): V = Vᵀ kept for C = Cᵀ
+    let d = 4;
+    let r = fixed(d, 0.8) * Complex64::new(0.2, 0.0);
+    let cm = CMat::identity(d, d) * Complex64::new(1.5, 0.0) + &r + r.transpose();
+    let mut vc = VChain::new(cm).map_err(|e| lib_err("(vxx)", e))?;
+    let (a, b) = (
+        fixed(d, 1.9) * Complex64::new(0.2, 0.0),
+        fixed(d, 2.2) * Complex64::new(0.2, 0.0),
+    );
+    let (v0, dv0) = (&a + a.transpose(), &b + b.transpose());
+    let y1 = run_to(&mut vc, &VChain::pack(&v0, &dv0), 1.0)?;
+    let (v1, dv1) = vc.unpack(&y1);
+    let defect = ((&v1 - v1.transpose()).norm() + (&dv1 - dv1.transpose()).norm())
+        / (1.0 + v1.norm() + dv1.norm());
+    out.push(Claim {
+        id: "reduction-symv",
+        section: "chain",
+        label: "(symv)",
+        statement: format!(
+            "(vxx) with a symmetric 4×4 C keeps V = Vᵀ (so U = 2V' is symmetric) along DOP853 \
+             over x ∈ [0, 1] while V moves by {:.2} (largest defect, relative).",
+            (&v1 - &v0).norm()
+        ),
+        expected: ClaimValue::Number(0.0),
+        computed: ClaimValue::Number(defect),
+        error: defect,
+        tolerance: 1e-12,
     });
     Ok(())
 }
