@@ -14,6 +14,9 @@
 //! - [`chain`]: the period-one dressing chain (fbtop) and the period-N chain (fbx), (perN).
 //! - [`reduction`]: the symmetric and Hermitian reductions (symf), (symherm) and the
 //!   second-order form (vxx), (FB), (symv) of the chain.
+//! - [`lagrangian`]: the Lagrangians (Lagran), of (vxx) and of the φ-form of (fbtop), checked
+//!   by the first variation of the action.
+//! - [`quadrature`]: Gauss–Legendre rules.
 //! - [`top`]: the rigid body in a quadratic potential (Bog2) on so(d) ⋉ Sym(d), with its
 //!   reduction (redtop) to the chain and the body frame on SO(d).
 //! - [`satellite`]: the 3-D satellite equations (Bel) in vector form.
@@ -74,6 +77,7 @@ pub mod darboux;
 mod dd;
 pub mod error;
 pub mod exact;
+pub mod lagrangian;
 pub mod lax;
 pub mod linalg;
 pub mod ode;
@@ -82,6 +86,7 @@ pub mod paper;
 pub mod poly;
 #[cfg(feature = "serde")]
 pub mod problem;
+pub mod quadrature;
 pub mod reduction;
 pub mod satellite;
 pub mod simulate;

@@ -24,3 +24,24 @@ pub fn random_cmat(rng: &mut Rng64, d: usize, scale: f64) -> CMat {
 pub fn random_c(rng: &mut Rng64, d: usize) -> CMat {
     CMat::identity(d, d) * c(1.5, 0.0) + random_cmat(rng, d, 0.5 / d as f64)
 }
+
+/// A DOP853 run at rtol 1e-13 from 0 to `x_end` with its dense output.
+pub fn dense_run<S: dressing::ode::OdeSystem>(
+    sys: &mut S,
+    y0: &[f64],
+    x_end: f64,
+) -> dressing::ode::DenseSolution {
+    use dressing::ode::{Control, DenseSolution, Dop853, Dop853Options};
+    let mut sol = DenseSolution::new();
+    Dop853::new(Dop853Options {
+        rtol: 1e-13,
+        atol: 1e-15,
+        ..Dop853Options::default()
+    })
+    .solve(sys, 0.0, y0, x_end, &mut [], |st| {
+        sol.push(st);
+        Control::Continue
+    })
+    .expect("no blow-up on the interval");
+    sol
+}

@@ -137,7 +137,9 @@ pub const SECTIONS: [Section; 9] = [
 /// One group of claims: appends its claims.
 type Step = fn(&mut Vec<Claim>) -> Result<(), PaperError>;
 
-const STEPS: [Step; 11] = [
+mod lagrangian;
+
+const STEPS: [Step; 12] = [
     pseudo_mathieu_claims,
     top2d_claims,
     theorem2_claims,
@@ -149,6 +151,7 @@ const STEPS: [Step; 11] = [
     genus_claims,
     commuting_claims,
     reduction_claims,
+    lagrangian::lagrangian_claims,
 ];
 
 /// Every claim, recomputed (about a second in release mode); `progress(done, total)` is
@@ -1072,6 +1075,38 @@ fn run_to<S: crate::ode::OdeSystem>(
     .y)
 }
 
+/// The 3×3 example of (vxx): a generic C near 1.5 I and the initial V, V'.
+fn vxx_example() -> (CMat, CMat, CMat) {
+    let d = 3;
+    let cm =
+        CMat::identity(d, d) * Complex64::new(1.5, 0.0) + fixed(d, 0.6) * Complex64::new(0.15, 0.0);
+    (
+        cm,
+        fixed(d, 1.3) * Complex64::new(0.4, 0.0),
+        fixed(d, 2.9) * Complex64::new(0.4, 0.0),
+    )
+}
+
+/// [`run_to`] with the dense output kept.
+fn dense_to<S: crate::ode::OdeSystem>(
+    sys: &mut S,
+    y0: &[f64],
+    x1: f64,
+) -> Result<crate::ode::DenseSolution, PaperError> {
+    let mut dense = crate::ode::DenseSolution::new();
+    Dop853::new(Dop853Options {
+        rtol: 1e-13,
+        atol: 1e-15,
+        ..Dop853Options::default()
+    })
+    .solve(sys, 0.0, y0, x1, &mut [], |st| {
+        dense.push(st);
+        Control::Continue
+    })
+    .map_err(|e| lib_err("DOP853", e))?;
+    Ok(dense)
+}
+
 /// The symmetric and Hermitian reductions (symf), (symherm) and the second-order form (vxx),
 /// (FB), (symv), each for one fixed set of data in d = 3 or 4.
 fn reduction_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
@@ -1134,13 +1169,8 @@ fn reduction_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
     }
     // (vxx) → (FB) → (fbtop): two independent integrations agree
     let d = 3;
-    let cm =
-        CMat::identity(d, d) * Complex64::new(1.5, 0.0) + fixed(d, 0.6) * Complex64::new(0.15, 0.0);
+    let (cm, v0, dv0) = vxx_example();
     let mut vc = VChain::new(cm.clone()).map_err(|e| lib_err("(vxx)", e))?;
-    let (v0, dv0) = (
-        fixed(d, 1.3) * Complex64::new(0.4, 0.0),
-        fixed(d, 2.9) * Complex64::new(0.4, 0.0),
-    );
     let y1 = run_to(&mut vc, &VChain::pack(&v0, &dv0), 1.0)?;
     let (v1, dv1) = vc.unpack(&y1);
     let mut ch = Chain::new(cm, Complex64::new(0.0, 0.0)).map_err(|e| lib_err("chain", e))?;
