@@ -62,6 +62,42 @@ impl LaxMatrix {
     pub fn eval(&self, mu: Complex64) -> CMat {
         &self.c2 * (mu * mu) + &self.c1 * mu + &self.c0
     }
+
+    /// The 2d roots μ of the curve (specC) `det(𝓛(μ) + λI) = 0` at a given λ, as the
+    /// eigenvalues of the companion linearisation `[[0, I], [−C⁻²(c₀ + λ), −C⁻²c₁]]` of the
+    /// quadratic eigenproblem (C invertible; a singular C is reported as degenerate).
+    pub fn mu_roots(
+        &self,
+        lambda: Complex64,
+    ) -> Result<Vec<Complex64>, crate::linalg::LinalgError> {
+        let d = self.dim();
+        let c2inv =
+            self.c2
+                .clone()
+                .try_inverse()
+                .ok_or(crate::linalg::LinalgError::Degenerate {
+                    i: 1,
+                    j: 1,
+                    ci: Complex64::new(0.0, 0.0),
+                    cj: Complex64::new(0.0, 0.0),
+                    tol: 0.0,
+                })?;
+        let right = -(&c2inv * &self.c1);
+        let mut c0 = self.c0.clone();
+        for i in 0..d {
+            c0[(i, i)] += lambda;
+        }
+        let lower = -(&c2inv * &c0);
+        let mut k = CMat::zeros(2 * d, 2 * d);
+        for i in 0..d {
+            k[(i, d + i)] = Complex64::new(1.0, 0.0);
+            for j in 0..d {
+                k[(d + i, j)] = lower[(i, j)];
+                k[(d + i, d + j)] = right[(i, j)];
+            }
+        }
+        crate::linalg::eigenvalues(&k)
+    }
 }
 
 /// The d×d potential (ufb) `U = F² − F' + B` of the Schrödinger operator `L = −D² + U` of a
@@ -517,32 +553,8 @@ pub fn curve_genus(
 ) -> Result<(f64, usize), crate::linalg::LinalgError> {
     let d = l.dim();
     let n = 2 * d;
-    let c2inv =
-        l.c2.clone()
-            .try_inverse()
-            .ok_or(crate::linalg::LinalgError::Degenerate {
-                i: 1,
-                j: 1,
-                ci: Complex64::new(0.0, 0.0),
-                cj: Complex64::new(0.0, 0.0),
-                tol: 0.0,
-            })?;
-    let right = -(&c2inv * &l.c1);
     let disc = |lambda: Complex64| -> Result<Complex64, crate::linalg::LinalgError> {
-        let mut c0 = l.c0.clone();
-        for i in 0..d {
-            c0[(i, i)] += lambda;
-        }
-        let lower = -(&c2inv * &c0);
-        let mut k = CMat::zeros(n, n);
-        for i in 0..d {
-            k[(i, d + i)] = Complex64::new(1.0, 0.0);
-            for j in 0..d {
-                k[(d + i, j)] = lower[(i, j)];
-                k[(d + i, d + j)] = right[(i, j)];
-            }
-        }
-        let mu = crate::linalg::eigenvalues(&k)?;
+        let mu = l.mu_roots(lambda)?;
         let mut p = Complex64::new(1.0, 0.0);
         for i in 0..n {
             for j in i + 1..n {
@@ -568,4 +580,68 @@ pub fn curve_genus(
     let b_fin = (winding / (2.0 * PI)).round().max(0.0) as usize;
     let genus = 1.0 - n as f64 + (b_fin + d) as f64 / 2.0;
     Ok((genus, b_fin))
+}
+
+/// The rank of the differentials of the first integrals of the top (Bog2) at a state: the
+/// Jacobian of [`top_invariants`] (H, the Casimirs `tr P^k`, the curve coefficients) with
+/// respect to the d² coordinates `Ω_ij` (i < j) and `P_ij` (i ≤ j), by central differences
+/// with steps `1e-5 (1 + |coordinate|)` (the integrals are polynomials, so the error is
+/// ~1e-10 of the largest derivative), and its singular values in decreasing order. The
+/// common level sets near a point of rank r have dimension `d² − r`; for an integrable top
+/// on so(d) ⋉ Sym(d) r = d + (d² − d)/2 (d Casimirs and half the leaf dimension), leaving
+/// Liouville tori of dimension (d² − d)/2.
+pub fn invariant_rank(top: &Top, s: &TopState) -> (usize, Vec<f64>) {
+    let d = top.dim();
+    let mut coords: Vec<(bool, usize, usize)> = Vec::new();
+    for i in 0..d {
+        for j in (i + 1)..d {
+            coords.push((true, i, j));
+        }
+    }
+    for i in 0..d {
+        for j in i..d {
+            coords.push((false, i, j));
+        }
+    }
+    let values = |st: &TopState| -> Vec<f64> {
+        top_invariants(top, st, true)
+            .iter()
+            .map(|v| v.value.re)
+            .collect()
+    };
+    let n_inv = values(s).len();
+    let mut jac = nalgebra::DMatrix::<f64>::zeros(n_inv, coords.len());
+    for (col, &(is_omega, i, j)) in coords.iter().enumerate() {
+        let shifted = |delta: f64| {
+            let mut st = s.clone();
+            let m = if is_omega { &mut st.omega } else { &mut st.p };
+            m[(i, j)] += delta;
+            if i != j {
+                m[(j, i)] += if is_omega { -delta } else { delta };
+            }
+            st
+        };
+        let x = if is_omega {
+            s.omega[(i, j)]
+        } else {
+            s.p[(i, j)]
+        };
+        let h = 1e-5 * (1.0 + x.abs());
+        let (vp, vm) = (values(&shifted(h)), values(&shifted(-h)));
+        for r in 0..n_inv {
+            jac[(r, col)] = (vp[r] - vm[r]) / (2.0 * h);
+        }
+    }
+    // each row scaled to unit size, so that integrals of high degree do not dominate
+    for mut row in jac.row_iter_mut() {
+        let n = row.norm();
+        if n > 0.0 {
+            row /= n;
+        }
+    }
+    let mut sv: Vec<f64> = jac.singular_values().iter().copied().collect();
+    sv.sort_by(|a, b| b.total_cmp(a));
+    let top_sv = sv.first().copied().unwrap_or(0.0);
+    let rank = sv.iter().filter(|&&x| x > 1e-7 * top_sv).count();
+    (rank, sv)
 }

@@ -14,6 +14,8 @@
 //! - [`chain`]: the period-one dressing chain (fbtop) and the period-N chain (fbx), (perN).
 //! - [`reduction`]: the symmetric and Hermitian reductions (symf), (symherm) and the
 //!   second-order form (vxx), (FB), (symv) of the chain.
+//! - [`eigenfunction`]: the Baker–Akhiezer function ψ' = (μC − F)ψ of the curve (specC) and the
+//!   Schrödinger equation along a chain, (egfnorm).
 //! - [`lagrangian`]: the Lagrangians (Lagran), of (vxx) and of the φ-form of (fbtop), checked
 //!   by the first variation of the action.
 //! - [`quadrature`]: Gauss–Legendre rules.
@@ -75,6 +77,7 @@ pub use trajectory::{Method, RunSpec, Trajectory};
 pub mod chain;
 pub mod darboux;
 mod dd;
+pub mod eigenfunction;
 pub mod error;
 pub mod exact;
 pub mod lagrangian;

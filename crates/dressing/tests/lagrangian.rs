@@ -10,12 +10,11 @@ use dressing::lagrangian::{
 use dressing::linalg::CMat;
 use dressing::ode::OdeSystem;
 use dressing::reduction::VChain;
-use dressing::top::{Top, TopState};
 use nalgebra::DMatrix;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 mod random;
-use random::{c, dense_run, random_c, random_cmat, Rng64};
+use random::{c, dense_run, random_c, random_cmat, random_top, Rng64};
 
 /// The error budget of a defect: the dense output of DOP853 at rtol 1e-13 (global error
 /// ~1e-13 relative over these short runs) and Cauchy's integral for d/dε on |ε| = 0.1 (aliasing
@@ -25,20 +24,6 @@ const DEFECT_TOL: f64 = 1e-11;
 
 /// The radius of the circle of complex ε.
 const RADIUS: f64 = 0.1;
-
-fn random_top(rng: &mut Rng64, d: usize) -> (Top, TopState) {
-    let j: Vec<f64> = (0..d)
-        .map(|i| 1.0 + i as f64 + rng.gen_range(0.0..0.5))
-        .collect();
-    let a = DMatrix::from_fn(d, d, |_, _| rng.gen_range(-1.0..1.0));
-    let b = DMatrix::from_fn(d, d, |_, _| rng.gen_range(-2.0..2.0));
-    let s = TopState {
-        omega: &a - a.transpose(),
-        p: &b + b.transpose(),
-        g: None,
-    };
-    (Top::new(j, false).unwrap(), s)
-}
 
 fn to_c(a: &DMatrix<f64>) -> CMat {
     a.map(|v| c(v, 0.0))

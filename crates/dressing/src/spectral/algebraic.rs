@@ -456,6 +456,17 @@ impl AlgebraicSpectrum {
             .collect()
     }
 
+    /// The bands of the largest multiplicity 2d on the whole line, ascending (the last one is
+    /// `[λ₁, ∞)` or ends above it, λ₁ the largest eigenvalue of P): the operator is
+    /// "maximally n-band" with n their number.
+    pub fn maximal_bands(&self) -> Vec<Band> {
+        let top = 2 * self.dim();
+        self.bands(self.lower_bound() - 1.0, f64::INFINITY)
+            .into_iter()
+            .filter(|b| b.multiplicity == top)
+            .collect()
+    }
+
     /// The bands in the window `[lo, hi]` (infinite ends allowed), ascending: maximal intervals
     /// of constant positive multiplicity between consecutive edges; a band cut by the window
     /// ends at the window. Empty if `lo ≥ hi` or either is NaN.

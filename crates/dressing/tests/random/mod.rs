@@ -45,3 +45,20 @@ pub fn dense_run<S: dressing::ode::OdeSystem>(
     .expect("no blow-up on the interval");
     sol
 }
+
+/// A random top (Bog2): J_k = k + U(0, 0.5), Ω skew and P symmetric with entries of size ~1
+/// and ~2.
+pub fn random_top(rng: &mut Rng64, d: usize) -> (dressing::top::Top, dressing::top::TopState) {
+    use nalgebra::DMatrix;
+    let j: Vec<f64> = (0..d)
+        .map(|i| 1.0 + i as f64 + rng.gen_range(0.0..0.5))
+        .collect();
+    let a = DMatrix::from_fn(d, d, |_, _| rng.gen_range(-1.0..1.0));
+    let b = DMatrix::from_fn(d, d, |_, _| rng.gen_range(-2.0..2.0));
+    let s = dressing::top::TopState {
+        omega: &a - a.transpose(),
+        p: &b + b.transpose(),
+        g: None,
+    };
+    (dressing::top::Top::new(j, false).unwrap(), s)
+}

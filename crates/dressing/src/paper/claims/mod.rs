@@ -137,9 +137,10 @@ pub const SECTIONS: [Section; 9] = [
 /// One group of claims: appends its claims.
 type Step = fn(&mut Vec<Claim>) -> Result<(), PaperError>;
 
+mod curves;
 mod lagrangian;
 
-const STEPS: [Step; 12] = [
+const STEPS: [Step; 13] = [
     pseudo_mathieu_claims,
     top2d_claims,
     theorem2_claims,
@@ -152,6 +153,7 @@ const STEPS: [Step; 12] = [
     commuting_claims,
     reduction_claims,
     lagrangian::lagrangian_claims,
+    curves::curve_claims,
 ];
 
 /// Every claim, recomputed (about a second in release mode); `progress(done, total)` is
