@@ -16,6 +16,8 @@
 //!   second-order form (vxx), (FB), (symv) of the chain.
 //! - [`eigenfunction`]: the Baker–Akhiezer function ψ' = (μC − F)ψ of the curve (specC) and the
 //!   Schrödinger equation along a chain, (egfnorm).
+//! - [`lattice`]: the chain (fbx) as a lattice of Darboux transformations: (DLA), (TLA), the
+//!   zero-curvature form (FU) with (UFf) and (UFv), and (vbx).
 //! - [`lagrangian`]: the Lagrangians (Lagran), of (vxx) and of the φ-form of (fbtop), checked
 //!   by the first variation of the action.
 //! - [`quadrature`]: Gauss–Legendre rules.
@@ -81,6 +83,7 @@ pub mod eigenfunction;
 pub mod error;
 pub mod exact;
 pub mod lagrangian;
+pub mod lattice;
 pub mod lax;
 pub mod linalg;
 pub mod ode;

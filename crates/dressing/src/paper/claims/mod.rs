@@ -139,8 +139,9 @@ type Step = fn(&mut Vec<Claim>) -> Result<(), PaperError>;
 
 mod curves;
 mod lagrangian;
+mod lattice;
 
-const STEPS: [Step; 13] = [
+const STEPS: [Step; 14] = [
     pseudo_mathieu_claims,
     top2d_claims,
     theorem2_claims,
@@ -154,6 +155,7 @@ const STEPS: [Step; 13] = [
     reduction_claims,
     lagrangian::lagrangian_claims,
     curves::curve_claims,
+    lattice::lattice_claims,
 ];
 
 /// Every claim, recomputed (about a second in release mode); `progress(done, total)` is
