@@ -11,23 +11,37 @@
 //!   cylinder functions), their limits at `|x| → ∞` (ERRATA item 12) and the `r, w` invariant
 //!   of ERRATA item 11.
 //!
+//! - [`weierstrass`]: ℘ for real invariants through the Jacobi functions, and the solution of
+//!   `y'² = f(y)` for a quartic f (the elliptic solutions of Theorem 3 with α = 0).
+//!
 //! Everything is `f64`/[`num_complex::Complex64`] in and out; a small double-double
 //! arithmetic is used inside where double-precision intermediates would lose accuracy.
 
 pub mod hermite;
 pub mod jacobi;
 pub mod weber;
+pub mod weierstrass;
 
 pub use hermite::{
     hermite_function, hermite_functions, hermite_functions_vec, hermite_functions_with_derivatives,
 };
 pub use jacobi::{am, cn, dn, ellip_e, ellip_k, jacobi, quarter_period, sn, Jacobi, JacobiParam};
 pub use weber::{rw_quantities, PhiAsymptotics, PhiBasis, PhiEq, RwQuantities};
+pub use weierstrass::{QuarticFlow, Weierstrass};
 
 /// Why a special-function object could not be set up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SpecialError {
+    /// The invariants of ℘ have a zero discriminant `g₂³ − 27g₃²` (the elliptic function
+    /// degenerates to an elementary one, which [`weierstrass`] does not cover).
+    #[error("the invariants g2 = {g2:?}, g3 = {g3:?} have zero discriminant g2^3 - 27 g3^2: the curve is degenerate")]
+    Degenerate {
+        /// g₂.
+        g2: f64,
+        /// g₃.
+        g3: f64,
+    },
     /// A parameter is NaN or infinite.
     #[error("parameter {name} = {value:?} must be finite")]
     NonFinite {

@@ -140,8 +140,9 @@ type Step = fn(&mut Vec<Claim>) -> Result<(), PaperError>;
 mod curves;
 mod lagrangian;
 mod lattice;
+mod theorem3;
 
-const STEPS: [Step; 14] = [
+const STEPS: [Step; 15] = [
     pseudo_mathieu_claims,
     top2d_claims,
     theorem2_claims,
@@ -156,6 +157,7 @@ const STEPS: [Step; 14] = [
     lagrangian::lagrangian_claims,
     curves::curve_claims,
     lattice::lattice_claims,
+    theorem3::theorem3_claims,
 ];
 
 /// Every claim, recomputed (about a second in release mode); `progress(done, total)` is

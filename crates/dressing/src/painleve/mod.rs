@@ -26,8 +26,15 @@
 //! `κ³ = 2αc2` and `(2αc2)^{2/3} = κ²`. This module uses the principal branches of `(γ/α)^{1/2}`,
 //! `κ = (2αc2)^{1/3}` and `√c3` and defines the other powers from them.
 //!
+//! [`theorem3`] goes both ways: any 2×2 C to the forms (a), (b) or the scalar case
+//! ([`NormalForm`]), and the chain rebuilt from a Painlevé IV or XXXIV solution
+//! ([`PivFlow`], [`P34Flow`], `CaseA::rebuild`, `CaseB::rebuild`).
+//!
 //! The trace of B drops out of (fbtop) (the identity commutes with C and F), so `b1` is taken
 //! as `(B11 − B22)/2` and B need not be traceless.
+
+pub mod theorem3;
+pub use theorem3::{scalar_solution, traceless, NormalCase, NormalForm, P34Flow, PivFlow};
 
 use crate::chain::{Chain, ChainError, ChainState};
 use crate::linalg::CMat;
