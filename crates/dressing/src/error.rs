@@ -58,6 +58,9 @@ pub enum Error {
     /// A claim of the paper that could not be recomputed ([`crate::paper`]).
     #[error(transparent)]
     Paper(#[from] crate::paper::PaperError),
+    /// The data of a picture of a problem ([`crate::pictures`]).
+    #[error(transparent)]
+    Picture(#[from] crate::pictures::PictureError),
     /// The spectrum of a problem ([`crate::spectral::spectrum`]).
     #[error(transparent)]
     Spectrum(#[from] crate::spectral::spectrum::SpectrumError),

@@ -23,6 +23,8 @@
 //! - [`exact`]: the paper's explicit solutions and the named problems built from them.
 //! - [`special`]: Jacobi elliptic functions, Weber (parabolic cylinder) and Hermite functions.
 //! - [`spectral`]: spectra of L = −D² + U(x): potentials, Floquet bands, discrete levels.
+//! - [`pictures`]: the data of the pictures of one's own problem (band diagrams, runs,
+//!   levels and eigenfunctions).
 //! - [`splitting`]: structure-preserving integrators (Lie–Poisson splitting of the top,
 //!   isospectral steps of the chain).
 
@@ -79,6 +81,7 @@ pub mod linalg;
 pub mod ode;
 pub mod painleve;
 pub mod paper;
+pub mod pictures;
 pub mod poly;
 #[cfg(feature = "serde")]
 pub mod problem;

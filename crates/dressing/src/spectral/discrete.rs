@@ -203,6 +203,15 @@ pub fn oscillator_levels_with(
     count: usize,
     opts: &GalerkinOptions,
 ) -> Result<Vec<Level>, DiscreteError> {
+    Ok(oscillator_converged(osc, count, opts)?.0.levels)
+}
+
+/// The converged rotated-frame problem of (pot2) and its Hermite scale σ.
+fn oscillator_converged(
+    osc: &ExoticOscillator,
+    count: usize,
+    opts: &GalerkinOptions,
+) -> Result<(Converged, f64), DiscreteError> {
     check_finite("alpha", osc.alpha)?;
     check_finite("k", osc.k)?;
     check_finite("omega0", osc.omega0)?;
@@ -227,7 +236,8 @@ pub fn oscillator_levels_with(
         None => 1.0 / beta.abs().sqrt(),
     };
     check_common(count, opts, sigma)?;
-    adaptive(count, 2, opts, |m| Ok(rotated_frame_matrix(osc, sigma, m)))
+    let conv = adaptive(count, 2, opts, |m| Ok(rotated_frame_matrix(osc, sigma, m)))?;
+    Ok((conv, sigma))
 }
 
 /// " at x = …" for a sampled point, nothing when there is none (NaN: the potential's flags,
@@ -250,6 +260,15 @@ pub fn galerkin_levels(
     count: usize,
     opts: &GalerkinOptions,
 ) -> Result<Vec<Level>, DiscreteError> {
+    Ok(galerkin_converged(u, count, opts)?.0.levels)
+}
+
+/// The converged Galerkin problem of [`galerkin_levels`] and its Hermite scale σ.
+fn galerkin_converged(
+    u: &dyn Potential,
+    count: usize,
+    opts: &GalerkinOptions,
+) -> Result<(Converged, f64), DiscreteError> {
     let d = u.dim();
     if d == 0 {
         return Err(DiscreteError::InvalidParameter {
@@ -273,10 +292,11 @@ pub fn galerkin_levels(
         Some(s) => s,
         None => optimise_sigma(u, count, n0, sigma0, opts)?,
     };
-    adaptive(count, d, opts, |m| {
+    let conv = adaptive(count, d, opts, |m| {
         let rule = gauss_hermite(2 * m + opts.extra_nodes);
         quadrature_matrix(u, sigma, opts.center, m, &rule)
-    })
+    })?;
+    Ok((conv, sigma))
 }
 
 /// The smallest eigenvalue of the symmetric part of `Re U(x)`, the quantity whose growth at
@@ -610,12 +630,21 @@ fn optimise_sigma(
 // Convergence loop and clustering
 // ---------------------------------------------------------------------------------------------
 
+/// A converged Galerkin problem: the levels, and the larger matrix they come from with its
+/// number of basis functions per component (its eigenvectors are the eigenfunctions'
+/// coefficients, index `n·d + c`).
+struct Converged {
+    levels: Vec<Level>,
+    matrix: DMatrix<f64>,
+    m: usize,
+}
+
 fn adaptive<F>(
     count: usize,
     d: usize,
     opts: &GalerkinOptions,
     mut build: F,
-) -> Result<Vec<Level>, DiscreteError>
+) -> Result<Converged, DiscreteError>
 where
     F: FnMut(usize) -> Result<DMatrix<f64>, DiscreteError>,
 {
@@ -631,7 +660,7 @@ where
         let kk = k.min(n * d);
         let norm = gershgorin_norm(&big);
         let ls = lowest_eigenvalues(small, kk);
-        let lb = lowest_eigenvalues(big, kk);
+        let lb = lowest_eigenvalues(big.clone(), kk);
         let floor = ROUNDING_FLOOR_FACTOR * f64::EPSILON * norm;
         let errs: Vec<f64> = ls
             .iter()
@@ -651,7 +680,11 @@ where
                 }
             }
             if bad.is_none() {
-                return Ok(levels[..count].to_vec());
+                return Ok(Converged {
+                    levels: levels[..count].to_vec(),
+                    matrix: big,
+                    m,
+                });
             }
         }
         let next = n + n.div_ceil(2);
@@ -876,6 +909,115 @@ pub fn levels(
             "Hermite–Galerkin with Gauss–Hermite quadrature",
         )),
     }
+}
+
+/// One eigenfunction of `L = −D² + U(x)`, sampled: `components[c][i]` is its component `c`
+/// at the `i`-th sample point, normalised to `∫ Σ_c ψ_c² dx = 1` (the sign fixed by the
+/// largest Galerkin coefficient, which is made positive).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Eigenfunction {
+    /// Index of its level in [`Eigenfunctions::levels`].
+    pub level: usize,
+    /// Its Ritz value (a member of the level, within the level's error of it).
+    pub lambda: f64,
+    /// The d components at the sample points.
+    pub components: Vec<Vec<f64>>,
+}
+
+/// The lowest levels with their eigenfunctions ([`eigenfunctions`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Eigenfunctions {
+    /// The levels, as [`levels`] gives them.
+    pub levels: Vec<Level>,
+    /// The sample points.
+    pub xs: Vec<f64>,
+    /// The eigenfunctions in ascending order of λ: a level of multiplicity m contributes m
+    /// orthonormal functions (one basis of its eigenspace, which is not unique).
+    pub functions: Vec<Eigenfunction>,
+}
+
+/// The lowest `count` levels of a problem's confining potential, as [`levels`], with their
+/// eigenfunctions sampled at `xs`: the Ritz vectors of the converged Galerkin matrix summed
+/// against the Hermite functions (for the exotic oscillator (pot2) in the rotated frame, then
+/// turned back by `Rot(χ/2)`, `χ = γx² + ω₁ − ω₀`; see the module documentation).
+pub fn eigenfunctions(
+    spec: &crate::system::PotentialSpec,
+    count: usize,
+    xs: &[f64],
+) -> Result<Eigenfunctions, DiscreteError> {
+    if let Some(&x) = xs.iter().find(|x| !x.is_finite()) {
+        return Err(DiscreteError::InvalidParameter {
+            name: "x",
+            value: x,
+            reason: "sample points must be finite",
+        });
+    }
+    let opts = GalerkinOptions::default();
+    let (conv, sigma, center, d) = match &spec.oscillator {
+        Some(osc) => {
+            let (c, s) = oscillator_converged(osc, count, &opts)?;
+            (c, s, 0.0, 2)
+        }
+        None => {
+            let u = spec.potential.as_ref();
+            let (c, s) = galerkin_converged(u, count, &opts)?;
+            (c, s, opts.center, u.dim())
+        }
+    };
+    let total: usize = conv.levels.iter().map(|l| l.multiplicity).sum();
+    let eig = nalgebra::linalg::SymmetricEigen::new(conv.matrix);
+    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let m = conv.m;
+    let mut basis = vec![0.0; m];
+    let norm = sigma.sqrt().recip();
+    // Hermite functions at every sample point, once
+    let table: Vec<Vec<f64>> = xs
+        .iter()
+        .map(|&x| {
+            hermite_functions((x - center) / sigma, &mut basis);
+            basis.iter().map(|v| v * norm).collect()
+        })
+        .collect();
+    let mut functions = Vec::with_capacity(total);
+    let mut level = 0;
+    let mut left = conv.levels.first().map_or(0, |l| l.multiplicity);
+    for &k in order.iter().take(total) {
+        while left == 0 {
+            level += 1;
+            left = conv.levels[level].multiplicity;
+        }
+        left -= 1;
+        let v = eig.eigenvectors.column(k);
+        let big = v
+            .iter()
+            .fold(0.0f64, |b, c| if c.abs() > b.abs() { *c } else { b });
+        let sign = if big < 0.0 { -1.0 } else { 1.0 };
+        let mut components = vec![vec![0.0; xs.len()]; d];
+        for (i, row) in table.iter().enumerate() {
+            for (c, comp) in components.iter_mut().enumerate() {
+                comp[i] = sign * (0..m).map(|n| v[n * d + c] * row[n]).sum::<f64>();
+            }
+            if let Some(osc) = &spec.oscillator {
+                let x = xs[i];
+                let half = 0.5 * (osc.gamma() * x * x + osc.omega1 - osc.omega0);
+                let (s, c) = half.sin_cos();
+                let (a, b) = (components[0][i], components[1][i]);
+                components[0][i] = c * a - s * b;
+                components[1][i] = s * a + c * b;
+            }
+        }
+        functions.push(Eigenfunction {
+            level,
+            lambda: eig.eigenvalues[k],
+            components,
+        });
+    }
+    Ok(Eigenfunctions {
+        levels: conv.levels,
+        xs: xs.to_vec(),
+        functions,
+    })
 }
 
 #[cfg(test)]

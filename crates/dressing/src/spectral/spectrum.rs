@@ -145,7 +145,7 @@ pub enum SpectrumError {
 }
 
 /// The top behind a system, if it is one (a satellite through its matrix form).
-fn top_of(system: &System) -> Option<(Top, TopState)> {
+pub(crate) fn top_of(system: &System) -> Option<(Top, TopState)> {
     match system {
         System::Top(t, s) => Some((t.clone(), s.clone())),
         System::Satellite(sat, s) => Some(sat.to_top(s)),
