@@ -8,7 +8,7 @@
 use crate::error::UserError;
 use crate::output::{csv_num, write_atomic};
 use dressing::paper::figures::{self, grid};
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
@@ -25,57 +25,91 @@ pub struct FiguresArgs {
     pub out: PathBuf,
 }
 
-const BLUE: RGBColor = RGBColor(31, 90, 170);
-const ORANGE: RGBColor = RGBColor(214, 110, 20);
-const GREEN: RGBColor = RGBColor(30, 140, 70);
-const PURPLE: RGBColor = RGBColor(130, 60, 160);
-const RED: RGBColor = RGBColor(200, 30, 30);
-const GREY_DARK: RGBColor = RGBColor(20, 20, 20);
-const GREY_MID: RGBColor = RGBColor(110, 110, 110);
-const GREY_LIGHT: RGBColor = RGBColor(185, 185, 185);
+pub(crate) const BLUE: RGBColor = RGBColor(31, 90, 170);
+pub(crate) const ORANGE: RGBColor = RGBColor(214, 110, 20);
+pub(crate) const GREEN: RGBColor = RGBColor(30, 140, 70);
+pub(crate) const PURPLE: RGBColor = RGBColor(130, 60, 160);
+pub(crate) const RED: RGBColor = RGBColor(200, 30, 30);
+pub(crate) const GREY_DARK: RGBColor = RGBColor(20, 20, 20);
+pub(crate) const GREY_MID: RGBColor = RGBColor(110, 110, 110);
+pub(crate) const GREY_LIGHT: RGBColor = RGBColor(185, 185, 185);
 
 /// A polyline made of pieces (clipped to the panel window).
-struct Curve {
-    label: Option<String>,
-    color: RGBColor,
-    pieces: Vec<Vec<(f64, f64)>>,
+pub(crate) struct Curve {
+    pub label: Option<String>,
+    pub color: RGBColor,
+    pub dashed: bool,
+    pub pieces: Vec<Vec<(f64, f64)>>,
 }
 
 /// A filled rectangle in data coordinates.
-struct Rect {
-    x0: f64,
-    x1: f64,
-    y0: f64,
-    y1: f64,
-    color: RGBColor,
+pub(crate) struct Rect {
+    pub x0: f64,
+    pub x1: f64,
+    pub y0: f64,
+    pub y1: f64,
+    pub color: RGBColor,
 }
 
 /// A legend entry for rectangles (bands).
-struct Swatch {
-    label: String,
-    color: RGBColor,
+pub(crate) struct Swatch {
+    pub label: String,
+    pub color: RGBColor,
 }
 
-struct Panel {
-    title: String,
-    x_desc: String,
-    y_desc: String,
-    x: (f64, f64),
-    y: (f64, f64),
-    curves: Vec<Curve>,
-    rects: Vec<Rect>,
-    swatches: Vec<Swatch>,
-    /// Markers (x, y) with a legend label.
-    markers: Vec<(f64, f64)>,
-    marker_label: Option<String>,
+/// The shape of a point marker.
+#[derive(Clone, Copy, PartialEq)]
+pub(crate) enum Shape {
+    /// An open circle (closed gaps, λ₀).
+    Ring,
+    /// A filled triangle.
+    Triangle,
+    /// A filled square.
+    Square,
+    /// A cross.
+    Cross,
+    /// A filled disc.
+    Dot,
+}
+
+/// Point markers of one kind, with a legend label.
+pub(crate) struct Marks {
+    pub shape: Shape,
+    pub color: RGBColor,
+    pub label: Option<String>,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// A dashed vertical line across the panel (a pole, the end of a run).
+pub(crate) struct VLine {
+    pub x: f64,
+    pub color: RGBColor,
+    pub label: Option<String>,
+}
+
+pub(crate) struct Panel {
+    pub title: String,
+    pub x_desc: String,
+    pub y_desc: String,
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub curves: Vec<Curve>,
+    pub rects: Vec<Rect>,
+    pub swatches: Vec<Swatch>,
+    pub marks: Vec<Marks>,
+    pub vlines: Vec<VLine>,
     /// Free text at data coordinates.
-    texts: Vec<(f64, f64, String)>,
+    pub texts: Vec<(f64, f64, String)>,
     /// No y tick labels below this value (the strip area under the curves).
-    y_ticks_from: f64,
+    pub y_ticks_from: f64,
+    /// The y values are decimal logarithms: ticks read 10ⁿ.
+    pub y_log: bool,
+    /// How many x tick labels at most.
+    pub x_labels: usize,
 }
 
 impl Panel {
-    fn new(title: String, x_desc: &str, y_desc: &str, x: (f64, f64), y: (f64, f64)) -> Self {
+    pub fn new(title: String, x_desc: &str, y_desc: &str, x: (f64, f64), y: (f64, f64)) -> Self {
         Panel {
             title,
             x_desc: x_desc.to_string(),
@@ -85,32 +119,51 @@ impl Panel {
             curves: Vec::new(),
             rects: Vec::new(),
             swatches: Vec::new(),
-            markers: Vec::new(),
-            marker_label: None,
+            marks: Vec::new(),
+            vlines: Vec::new(),
             texts: Vec::new(),
             y_ticks_from: f64::NEG_INFINITY,
+            y_log: false,
+            x_labels: 9,
         }
     }
 
     /// Adds a curve, clipping the polyline to the window (pieces split where it leaves).
-    fn curve(&mut self, label: Option<String>, color: RGBColor, pts: &[(f64, f64)]) {
+    pub fn curve(&mut self, label: Option<String>, color: RGBColor, pts: &[(f64, f64)]) {
         let pieces = clip_polyline(pts, self.x, self.y);
         self.curves.push(Curve {
             label,
             color,
+            dashed: false,
             pieces,
+        });
+    }
+
+    /// Adds markers of one shape.
+    pub fn mark(
+        &mut self,
+        shape: Shape,
+        color: RGBColor,
+        label: Option<String>,
+        points: Vec<(f64, f64)>,
+    ) {
+        self.marks.push(Marks {
+            shape,
+            color,
+            label,
+            points,
         });
     }
 }
 
-struct Figure {
-    name: &'static str,
-    rows: usize,
-    cols: usize,
-    size: (u32, u32),
-    panels: Vec<Panel>,
-    csv_header: &'static str,
-    csv_rows: Vec<Vec<f64>>,
+pub(crate) struct Figure {
+    pub name: &'static str,
+    pub rows: usize,
+    pub cols: usize,
+    pub size: (u32, u32),
+    pub panels: Vec<Panel>,
+    pub csv_header: &'static str,
+    pub csv_rows: Vec<Vec<f64>>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -152,7 +205,11 @@ fn clip_segment(
     ))
 }
 
-fn clip_polyline(pts: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+pub(crate) fn clip_polyline(
+    pts: &[(f64, f64)],
+    x: (f64, f64),
+    y: (f64, f64),
+) -> Vec<Vec<(f64, f64)>> {
     let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut cur: Vec<(f64, f64)> = Vec::new();
     for w in pts.windows(2) {
@@ -244,23 +301,25 @@ fn pseudo_mathieu() -> Result<Figure, UserError> {
                 label: "band, multiplicity 2".into(),
                 color: GREY_LIGHT,
             });
-            p.marker_label = Some("closed gap (ρ ∈ ℤ)".into());
         }
+        let mut gaps = Vec::new();
         for g in data
             .closed_gaps
             .iter()
             .filter(|g| g.lambda > lx.0 && g.lambda < lx.1)
         {
             rows.push(vec![pi as f64, 2.0, g.multiplicity as f64, g.lambda, 0.0]);
-            p.markers.push((g.lambda, 0.0));
+            gaps.push((g.lambda, 0.0));
         }
+        p.mark(Shape::Ring, RED, Some("closed gap (ρ ∈ ℤ)".into()), gaps);
+        p.x_labels = 6;
         panels.push(p);
     }
     Ok(Figure {
         name: "pseudo-mathieu",
         rows: 1,
         cols: 3,
-        size: (1500, 600),
+        size: (1000, 470),
         panels,
         csv_header: "panel,kind,index,x,y",
         csv_rows: rows,
@@ -305,7 +364,7 @@ fn oscillator_potential() -> Result<Figure, UserError> {
         name: "oscillator-potential",
         rows: 2,
         cols: 1,
-        size: (1100, 840),
+        size: (1000, 780),
         panels: vec![p1, p2],
         csv_header: "x,U11,U12,U22",
         csv_rows: rows,
@@ -357,7 +416,7 @@ fn oscillator_phieq() -> Result<Figure, UserError> {
         name: "oscillator-phieq",
         rows: 2,
         cols: 1,
-        size: (1100, 840),
+        size: (1000, 780),
         panels,
         csv_header: "x,re_phi_1_0,re_phi_0_1,re_phi_i_0,re_phi_0_i",
         csv_rows: rows,
@@ -429,13 +488,17 @@ fn top2d_curves() -> Result<Figure, UserError> {
         p.texts.push((
             lx.0 + 0.02 * (lx.1 - lx.0),
             strip_hi + 0.035 * span,
-            "multiplicity by the Sturm count of AlgebraicSpectrum".into(),
+            "multiplicity counted independently (roots μ of (spectop))".into(),
         ));
         if let Some(l0) = data.lambda0 {
             p.texts
-                .push((l0 + 1.0, 0.0 + 2.5 * th, format!("λ₀ = {l0:.4}")));
-            p.markers.push((l0, 0.0));
-            p.marker_label = Some("λ₀ (lowest edge)".into());
+                .push((l0 + 1.0, 0.0 + 7.0 * th, format!("λ₀ = {l0:.4}")));
+            p.mark(
+                Shape::Ring,
+                RED,
+                Some("λ₀ (lowest edge)".into()),
+                vec![(l0, 0.0)],
+            );
         }
         if pi == 0 {
             p.swatches.push(Swatch {
@@ -453,7 +516,7 @@ fn top2d_curves() -> Result<Figure, UserError> {
         name: "top2d-curves",
         rows: 1,
         cols: 2,
-        size: (1400, 640),
+        size: (1000, 560),
         panels,
         csv_header: "panel,kind,index,x,y",
         csv_rows: rows,
@@ -471,7 +534,7 @@ fn top3d_curves() -> Result<Figure, UserError> {
         let data = figures::top3d_curves(n + 1, &ys, lx).map_err(lib_err)?;
         let ly = (-ymax, ymax);
         let set = &data.set;
-        let g = |v: &[f64]| v.iter().map(|x| tick(*x)).collect::<Vec<_>>().join(", ");
+        let g = |v: &[f64]| v.iter().map(|x| tick(*x)).collect::<Vec<_>>().join(",");
         let title = format!(
             "set {}: J = ({}), u = ({}), v = ({}), ω = ({})",
             n + 1,
@@ -518,7 +581,7 @@ fn top3d_curves() -> Result<Figure, UserError> {
         name: "top3d-curves",
         rows: 2,
         cols: 2,
-        size: (1300, 1040),
+        size: (1000, 860),
         panels,
         csv_header: "set,kind,index,x,y",
         csv_rows: rows,
@@ -535,6 +598,61 @@ fn font(size: f64, s: f64) -> TextStyle<'static> {
     (FAMILY, size * s).into_font().into()
 }
 
+/// Font sizes at scale 1, in plotters' units (the SVG's font-size is this over 1.24): tick
+/// labels, axis descriptions, panel titles, legend, free text. The figures are at most 1000
+/// px wide and the report's column is that wide, so at 100% zoom no text is below 12 px.
+const TICK_PX: f64 = 16.0;
+const DESC_PX: f64 = 17.0;
+const TITLE_PX: f64 = 18.0;
+const LEGEND_PX: f64 = 16.0;
+const TEXT_PX: f64 = 15.0;
+
+/// A tick label of a decimal-logarithm axis: 10ⁿ at integers, nothing elsewhere.
+fn log_tick(v: f64) -> String {
+    if (v - v.round()).abs() > 1e-9 {
+        return String::new();
+    }
+    format!("10{}", superscript(&(v.round() as i64).to_string()))
+}
+
+/// Digits and minus signs as superscripts.
+pub(crate) fn superscript(s: &str) -> String {
+    s.chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'][d as usize - '0' as usize],
+        })
+        .collect()
+}
+
+/// Draws one marker at `at` (data or pixel coordinates of `area`).
+fn draw_mark<DB: DrawingBackend, CT: CoordTranslate>(
+    area: &DrawingArea<DB, CT>,
+    at: CT::From,
+    shape: Shape,
+    color: RGBColor,
+    s: f64,
+) -> Result<(), DynErr>
+where
+    DB::ErrorType: 'static,
+{
+    let r = (5.0 * s).round() as i32;
+    let w = (2.0 * s).round() as u32;
+    let e = EmptyElement::at(at);
+    match shape {
+        Shape::Ring => area.draw(&(e + Circle::new((0, 0), r as u32, color.stroke_width(w))))?,
+        Shape::Dot => area.draw(&(e + Circle::new((0, 0), r as u32, color.filled())))?,
+        Shape::Triangle => {
+            area.draw(&(e + TriangleMarker::new((0, 0), r + r / 3, color.filled())))?
+        }
+        Shape::Square => {
+            area.draw(&(e + Rectangle::new([(-r + 1, -r + 1), (r - 1, r - 1)], color.filled())))?
+        }
+        Shape::Cross => area.draw(&(e + Cross::new((0, 0), r, color.stroke_width(w))))?,
+    }
+    Ok(())
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
@@ -545,19 +663,19 @@ where
 {
     let si = |v: f64| (v * s).round() as u32;
     let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, font(17.0, s))
-        .margin(si(12.0))
+        .caption(&p.title, font(TITLE_PX, s))
+        .margin(si(10.0))
         .x_label_area_size(si(44.0))
-        .y_label_area_size(si(58.0))
+        .y_label_area_size(si(62.0))
         .build_cartesian_2d(p.x.0..p.x.1, p.y.0..p.y.1)?;
     chart
         .configure_mesh()
         .x_desc(p.x_desc.as_str())
         .y_desc(p.y_desc.as_str())
-        .label_style(font(13.0, s))
-        .axis_desc_style(font(16.0, s))
-        .x_labels(9)
-        .y_labels(8)
+        .label_style(font(TICK_PX, s))
+        .axis_desc_style(font(DESC_PX, s))
+        .x_labels(p.x_labels)
+        .y_labels(if p.y_log { 12 } else { 7 })
         .bold_line_style(RGBColor(225, 225, 225).stroke_width(si(1.0)))
         .light_line_style(RGBColor(243, 243, 243).stroke_width(si(1.0)))
         .axis_style(BLACK.stroke_width(si(1.0)))
@@ -565,13 +683,15 @@ where
         .y_label_formatter(&|v| {
             if *v < p.y_ticks_from - 1e-9 {
                 String::new()
+            } else if p.y_log {
+                log_tick(*v)
             } else {
                 tick(*v)
             }
         })
         .draw()?;
     // the axis line y = 0 when inside
-    if p.y.0 < 0.0 && p.y.1 > 0.0 {
+    if p.y.0 < 0.0 && p.y.1 > 0.0 && !p.y_log {
         chart.draw_series(std::iter::once(PathElement::new(
             vec![(p.x.0, 0.0), (p.x.1, 0.0)],
             RGBColor(150, 150, 150).stroke_width(si(1.0)),
@@ -582,54 +702,70 @@ where
             .iter()
             .map(|r| Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], r.color.filled())),
     )?;
+    for v in &p.vlines {
+        chart.draw_series(DashedLineSeries::new(
+            vec![(v.x, p.y.0), (v.x, p.y.1)],
+            si(6.0),
+            si(4.0),
+            v.color.stroke_width(si(1.5)),
+        ))?;
+    }
     for c in &p.curves {
         let style = c.color.stroke_width(si(2.0));
         for piece in &c.pieces {
-            chart.draw_series(LineSeries::new(piece.iter().copied(), style))?;
+            if c.dashed {
+                chart.draw_series(DashedLineSeries::new(
+                    piece.iter().copied(),
+                    si(7.0),
+                    si(4.0),
+                    style,
+                ))?;
+            } else {
+                chart.draw_series(LineSeries::new(piece.iter().copied(), style))?;
+            }
         }
     }
-    if !p.markers.is_empty() {
-        let r = si(5.0);
-        chart.draw_series(
-            p.markers
-                .iter()
-                .map(|&(x, y)| Circle::new((x, y), r, RED.stroke_width(si(2.0)))),
-        )?;
+    let plot = chart.plotting_area();
+    for m in &p.marks {
+        for &pt in &m.points {
+            draw_mark(plot, pt, m.shape, m.color, s)?;
+        }
     }
     for (x, y, t) in &p.texts {
         chart.draw_series(std::iter::once(Text::new(
             t.clone(),
             (*x, *y),
-            font(12.0, s),
+            font(TEXT_PX, s),
         )))?;
     }
     Ok(())
 }
 
-/// Height of the shared legend row under the panels (at scale 1).
-const LEGEND_H: f64 = 40.0;
+/// Height of one row of the shared legend under the panels (at scale 1).
+const LEGEND_ROW: f64 = 28.0;
 
 enum LegendItem {
-    Line(RGBColor, String),
+    Line(RGBColor, bool, String),
     Band(RGBColor, String),
-    Marker(String),
+    Mark(Shape, RGBColor, String),
 }
 
 impl LegendItem {
     fn label(&self) -> &str {
         match self {
-            LegendItem::Line(_, l) | LegendItem::Band(_, l) | LegendItem::Marker(l) => l,
+            LegendItem::Line(_, _, l) | LegendItem::Band(_, l) | LegendItem::Mark(_, _, l) => l,
         }
     }
 }
 
-/// The legend entries of all panels, in order (curves, bands, markers), without repeats.
+/// The legend entries of all panels, in order (curves, bands, lines, markers), without
+/// repeats.
 fn legend_items(f: &Figure) -> Vec<LegendItem> {
     let mut v: Vec<LegendItem> = Vec::new();
     for p in &f.panels {
         for c in &p.curves {
             if let Some(l) = &c.label {
-                v.push(LegendItem::Line(c.color, l.clone()));
+                v.push(LegendItem::Line(c.color, c.dashed, l.clone()));
             }
         }
     }
@@ -639,8 +775,17 @@ fn legend_items(f: &Figure) -> Vec<LegendItem> {
         }
     }
     for p in &f.panels {
-        if let Some(l) = &p.marker_label {
-            v.push(LegendItem::Marker(l.clone()));
+        for l in &p.vlines {
+            if let Some(t) = &l.label {
+                v.push(LegendItem::Line(l.color, true, t.clone()));
+            }
+        }
+    }
+    for p in &f.panels {
+        for m in &p.marks {
+            if let Some(l) = &m.label {
+                v.push(LegendItem::Mark(m.shape, m.color, l.clone()));
+            }
         }
     }
     let mut out: Vec<LegendItem> = Vec::new();
@@ -652,61 +797,84 @@ fn legend_items(f: &Figure) -> Vec<LegendItem> {
     out
 }
 
-/// One centred row: a key (line, band swatch or marker) and its label per entry.
+/// The legend laid out in centred rows that fit the width: for each row, the items with
+/// the width of their label.
+fn legend_rows<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    items: Vec<LegendItem>,
+    s: f64,
+) -> Result<Vec<Vec<(LegendItem, i32)>>, DynErr>
+where
+    DB::ErrorType: 'static,
+{
+    let style = font(LEGEND_PX, s);
+    let (key, gap, sep) = (26.0 * s, 8.0 * s, 26.0 * s);
+    let (aw, _) = area.dim_in_pixel();
+    let room = aw as f64 - 16.0 * s;
+    let mut rows: Vec<Vec<(LegendItem, i32)>> = Vec::new();
+    let mut used = 0.0;
+    for it in items {
+        let (w, _) = area.estimate_text_size(it.label(), &style)?;
+        let need = key + gap + w as f64;
+        if rows.is_empty() || used + sep + need > room {
+            rows.push(Vec::new());
+            used = need;
+        } else {
+            used += sep + need;
+        }
+        rows.last_mut().expect("a row").push((it, w as i32));
+    }
+    Ok(rows)
+}
+
+/// The rows of the legend, each centred, keys (line, band swatch or marker) and labels.
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    items: &[LegendItem],
+    rows: &[Vec<(LegendItem, i32)>],
     s: f64,
 ) -> Result<(), DynErr>
 where
     DB::ErrorType: 'static,
 {
-    if items.is_empty() {
-        return Ok(());
-    }
     let si = |v: f64| (v * s).round() as i32;
-    let style = font(14.0, s).pos(Pos::new(HPos::Left, VPos::Center));
-    let key = si(26.0);
-    let gap = si(8.0);
-    let sep = si(28.0);
-    let mut widths = Vec::new();
-    for it in items {
-        let (w, _) = area.estimate_text_size(it.label(), &style)?;
-        widths.push(w as i32);
-    }
-    let total: i32 =
-        widths.iter().map(|w| key + gap + w).sum::<i32>() + sep * (items.len() as i32 - 1);
-    let (aw, ah) = area.dim_in_pixel();
-    let mut x = ((aw as i32 - total) / 2).max(si(4.0));
-    let y = ah as i32 / 2;
-    for (it, w) in items.iter().zip(widths) {
-        match it {
-            LegendItem::Line(c, _) => {
-                area.draw(&PathElement::new(
-                    vec![(x, y), (x + key, y)],
-                    c.stroke_width(si(2.5) as u32),
-                ))?;
+    let style = font(LEGEND_PX, s).pos(Pos::new(HPos::Left, VPos::Center));
+    let (key, gap, sep) = (si(26.0), si(8.0), si(26.0));
+    let (aw, _) = area.dim_in_pixel();
+    for (r, row) in rows.iter().enumerate() {
+        let total: i32 =
+            row.iter().map(|(_, w)| key + gap + w).sum::<i32>() + sep * (row.len() as i32 - 1);
+        let mut x = ((aw as i32 - total) / 2).max(si(4.0));
+        let y = si(LEGEND_ROW * (r as f64 + 0.5) + 4.0);
+        for (it, w) in row {
+            match it {
+                LegendItem::Line(c, dashed, _) => {
+                    let st = c.stroke_width(si(2.5) as u32);
+                    if *dashed {
+                        for k in 0..3 {
+                            let x0 = x + k * key / 3;
+                            area.draw(&PathElement::new(vec![(x0, y), (x0 + key / 5, y)], st))?;
+                        }
+                    } else {
+                        area.draw(&PathElement::new(vec![(x, y), (x + key, y)], st))?;
+                    }
+                }
+                LegendItem::Band(c, _) => {
+                    area.draw(&Rectangle::new(
+                        [(x, y - si(6.0)), (x + key, y + si(6.0))],
+                        c.filled(),
+                    ))?;
+                }
+                LegendItem::Mark(shape, c, _) => {
+                    draw_mark(area, (x + key / 2, y), *shape, *c, s)?;
+                }
             }
-            LegendItem::Band(c, _) => {
-                area.draw(&Rectangle::new(
-                    [(x, y - si(6.0)), (x + key, y + si(6.0))],
-                    c.filled(),
-                ))?;
-            }
-            LegendItem::Marker(_) => {
-                area.draw(&Circle::new(
-                    (x + key / 2, y),
-                    si(5.0) as u32,
-                    RED.stroke_width(si(2.0) as u32),
-                ))?;
-            }
+            area.draw(&Text::new(
+                it.label().to_string(),
+                (x + key + gap, y),
+                style.clone(),
+            ))?;
+            x += key + gap + w + sep;
         }
-        area.draw(&Text::new(
-            it.label().to_string(),
-            (x + key + gap, y),
-            style.clone(),
-        ))?;
-        x += key + gap + w + sep;
     }
     Ok(())
 }
@@ -732,12 +900,18 @@ where
 {
     root.fill(&WHITE)?;
     let (_, h) = root.dim_in_pixel();
-    let (main, bottom) = root.split_vertically(h - (LEGEND_H * s) as u32);
+    let rows = legend_rows(&root, legend_items(f), s)?;
+    let legend_h = if rows.is_empty() {
+        0.0
+    } else {
+        LEGEND_ROW * rows.len() as f64 + 8.0
+    };
+    let (main, bottom) = root.split_vertically(h - (legend_h * s) as u32);
     let areas = main.split_evenly((f.rows, f.cols));
     for (a, p) in areas.iter().zip(&f.panels) {
         draw_panel(a, p, s)?;
     }
-    draw_legend(&bottom, &legend_items(f), s)?;
+    draw_legend(&bottom, &rows, s)?;
     root.present()?;
     Ok(())
 }
@@ -768,31 +942,67 @@ fn csv_text(f: &Figure) -> String {
     s
 }
 
+/// Registers the embedded font (once per process is enough; repeating it is harmless).
+pub(crate) fn use_font() -> Result<(), UserError> {
+    plotters::style::register_font(FAMILY, FontStyle::Normal, FONT)
+        .map_err(|_| UserError::usage("the embedded font cannot be loaded"))
+}
+
+/// Writes the figure as SVG (scale 1) or PNG (2× resolution), chosen by the file's
+/// extension; the PNG is drawn into a temporary file in the same folder, then renamed.
+pub(crate) fn write_picture(path: &Path, f: &Figure) -> Result<(), UserError> {
+    use_font()?;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "svg" => {
+            let svg = render_svg(f)
+                .map_err(|e| UserError::file(path, format!("cannot draw the figure: {e}")))?;
+            write_atomic(path, svg.as_bytes())
+        }
+        "png" => {
+            let dir = match path.parent() {
+                Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+                _ => PathBuf::from("."),
+            };
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().to_string())
+                .unwrap_or_else(|| "figure".into());
+            let tmp = dir.join(format!(".{name}.{}.tmp.png", std::process::id()));
+            render_png(f, &tmp).map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                UserError::file(path, format!("cannot draw the figure: {e}"))
+            })?;
+            std::fs::rename(&tmp, path).map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                UserError::file(path, format!("cannot write the output file: {e}"))
+            })
+        }
+        _ => Err(UserError {
+            file: None,
+            field: Some("--plot".into()),
+            message: format!(
+                "\"{}\" must end in .svg or .png (the format is taken from the extension)",
+                path.display()
+            ),
+        }),
+    }
+}
+
 fn write_figure(out: &Path, f: &Figure) -> Result<(), UserError> {
     let fig_dir = out.join("figures");
-    let svg_path = fig_dir.join(format!("{}.svg", f.name));
-    let png_path = fig_dir.join(format!("{}.png", f.name));
+    write_picture(&fig_dir.join(format!("{}.svg", f.name)), f)?;
+    write_picture(&fig_dir.join(format!("{}.png", f.name)), f)?;
     let csv_path = out.join("data").join(format!("{}.csv", f.name));
-    let svg = render_svg(f)
-        .map_err(|e| UserError::file(&svg_path, format!("cannot draw the figure: {e}")))?;
-    write_atomic(&svg_path, svg.as_bytes())?;
-    // the bitmap backend writes the PNG itself: into a temporary file, then a rename
-    let tmp = fig_dir.join(format!(".{}.png.{}.tmp.png", f.name, std::process::id()));
-    render_png(f, &tmp).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        UserError::file(&png_path, format!("cannot draw the figure: {e}"))
-    })?;
-    std::fs::rename(&tmp, &png_path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        UserError::file(&png_path, format!("cannot write the output file: {e}"))
-    })?;
     write_atomic(&csv_path, csv_text(f).as_bytes())
 }
 
 /// `dressing figures --out DIR`.
 pub fn figures(args: &FiguresArgs) -> Result<String, UserError> {
-    plotters::style::register_font(FAMILY, FontStyle::Normal, FONT)
-        .map_err(|_| UserError::usage("the embedded font cannot be loaded"))?;
+    use_font()?;
     for sub in ["figures", "data"] {
         let d = args.out.join(sub);
         std::fs::create_dir_all(&d)

@@ -8,6 +8,7 @@ mod error;
 mod figures;
 mod load;
 mod output;
+mod plot;
 mod progress;
 mod report;
 mod simulate;

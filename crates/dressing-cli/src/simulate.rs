@@ -1,8 +1,10 @@
 //! `dressing simulate PROBLEM.toml`: integrate a chain, a top or a satellite.
 
 use crate::error::UserError;
+use crate::figures::write_picture;
 use crate::load;
 use crate::output::{csv_num, json_num, write_atomic};
+use dressing::pictures::RunPicture;
 use dressing::simulate::{Origin, SimulateError, Simulation};
 use dressing::trajectory::{RunSpec, Trajectory};
 use dressing::RunSettings;
@@ -50,6 +52,11 @@ pub struct SimulateArgs {
     /// runs only).
     #[arg(long)]
     pub past_poles: bool,
+    /// Draw the state components against x and the relative drift of every invariant (log
+    /// scale) into this file (.svg, or .png at twice the resolution); poles crossed are marked
+    /// and the lines broken there.
+    #[arg(long, value_name = "FILE.svg|png")]
+    pub plot: Option<PathBuf>,
 }
 
 impl SimulateArgs {
@@ -110,8 +117,13 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
     let elapsed = t0.elapsed().as_secs_f64();
     let (traj, spec, complex) = (&run.trajectory, &run.spec, run.complex);
     let (kind, dim) = (run.system, run.dim);
+    let pic = dressing::pictures::run_picture(&run);
     if let Some(out) = &args.out {
-        write_atomic(out, csv(traj, complex).as_bytes())?;
+        write_atomic(out, csv(traj, complex, &pic).as_bytes())?;
+    }
+    if let Some(path) = &args.plot {
+        let title = prob.title.clone().unwrap_or_else(|| kind.to_string());
+        write_picture(path, &crate::plot::run_figure(&title, &run, &pic))?;
     }
     let summary = if args.json {
         let mut v = summary_json(&run, elapsed, args);
@@ -213,7 +225,9 @@ fn invariant_values(vals: &[Complex64], complex: bool) -> Vec<f64> {
     v
 }
 
-fn csv(traj: &Trajectory, complex: bool) -> String {
+/// The trajectory as CSV; a pole crossed is a row with its position x and every other field
+/// empty (the solution is infinite there: plotting programs break the lines at it).
+fn csv(traj: &Trajectory, complex: bool, pic: &RunPicture) -> String {
     let mut s = String::from("x");
     for n in traj
         .coordinate_names
@@ -224,7 +238,26 @@ fn csv(traj: &Trajectory, complex: bool) -> String {
         s.push_str(n);
     }
     s.push('\n');
-    for ((x, y), inv) in traj.xs.iter().zip(&traj.states).zip(&traj.invariants) {
+    let columns = traj.coordinate_names.len() + invariant_names(traj, complex).len();
+    let mut breaks = pic
+        .stretches
+        .iter()
+        .skip(1)
+        .map(|r| r.start)
+        .zip(&pic.poles)
+        .peekable();
+    for (i, ((x, y), inv)) in traj
+        .xs
+        .iter()
+        .zip(&traj.states)
+        .zip(&traj.invariants)
+        .enumerate()
+    {
+        if let Some((_, pole)) = breaks.next_if(|(start, _)| *start == i) {
+            s.push_str(&csv_num(*pole));
+            s.push_str(&",".repeat(columns));
+            s.push('\n');
+        }
         s.push_str(&csv_num(*x));
         for v in y.iter().chain(&invariant_values(inv, complex)) {
             s.push(',');
@@ -254,6 +287,7 @@ fn summary_json(run: &Simulation, elapsed: f64, args: &SimulateArgs) -> serde_js
         "rejected_steps": traj.stats.rejected,
         "output_points": traj.xs.len(),
         "output": args.out.as_ref().map(|p| p.display().to_string()),
+        "plot": args.plot.as_ref().map(|p| p.display().to_string()),
         "elapsed_s": json_num(elapsed),
         "invariants": {
             "names": invariant_names(traj, complex),
@@ -317,6 +351,9 @@ fn summary_text(
             traj.xs.len(),
             p.display()
         );
+    }
+    if let Some(p) = &args.plot {
+        s += &format!("states and drifts drawn in {}\n", p.display());
     }
     let names = invariant_names(traj, complex);
     let init: Vec<Complex64> = traj.initial.iter().map(|i| i.value).collect();

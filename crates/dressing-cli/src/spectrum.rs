@@ -2,6 +2,7 @@
 //! discrete levels of `L = −D² + U(x)`.
 
 use crate::error::UserError;
+use crate::figures::write_picture;
 use crate::load::{self, System};
 use crate::output::json_num;
 use dressing::ode::magnus::MagnusOrder;
@@ -12,6 +13,10 @@ use dressing::spectral::points::{PointOptions, PointsMonodromy, PointsReport};
 use dressing::spectral::spectrum::{Route, SpectrumError, SpectrumOptions};
 use serde_json::{json, Value};
 use std::path::PathBuf;
+
+/// Values of λ at which a band diagram evaluates the exponents (about 0.05 s for a window
+/// monodromy).
+const PLOT_SAMPLES: usize = 1601;
 
 /// Options of `spectrum`.
 #[derive(Debug, Clone, clap::Args)]
@@ -51,6 +56,12 @@ pub struct SpectrumArgs {
     /// 1e-14 relative) or magnus (one exponential per Magnus step and λ).
     #[arg(long, default_value = "window")]
     pub scan: String,
+    /// Draw the band diagram of the --lambda window into this file (.svg, or .png at twice
+    /// the resolution): the exponents of the bounded solutions against λ over the bands
+    /// shaded by multiplicity (edges marked by kind, closed gaps circled), the growth rates,
+    /// and the entries of U over one period.
+    #[arg(long, value_name = "FILE.svg|png")]
+    pub plot: Option<PathBuf>,
 }
 
 /// Options of `eigen`.
@@ -64,6 +75,19 @@ pub struct EigenArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Draw the levels in the wells of U(x) and the eigenfunctions of the first three levels
+    /// into this file (.svg, or .png at twice the resolution).
+    #[arg(long, value_name = "FILE.svg|png")]
+    pub plot: Option<PathBuf>,
+}
+
+/// The title of a picture: the problem's title, or its file name.
+fn picture_title(title: &Option<String>, file: &std::path::Path) -> String {
+    title.clone().unwrap_or_else(|| {
+        file.file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default()
+    })
 }
 
 fn parse_window(s: &str) -> Result<(f64, f64), UserError> {
@@ -146,6 +170,13 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
         let more = parse_points(&text, "--at-file", Some(f))?;
         points.get_or_insert_with(Vec::new).extend(more);
     }
+    if args.plot.is_some() && window.is_none() {
+        return Err(UserError {
+            file: None,
+            field: Some("--plot".into()),
+            message: "draws the band diagram of a window: give --lambda MIN:MAX".into(),
+        });
+    }
     if window.is_none() && points.is_none() {
         return Err(UserError::usage(
             "give a window with --lambda MIN:MAX or points with --at L1,L2,... (or --at-file FILE)",
@@ -215,6 +246,13 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
     let mut out = serde_json::Map::new();
     out.insert("problem".into(), json!(file.display().to_string()));
     let mut text = String::new();
+    if let (Some(path), Some(w)) = (&args.plot, window) {
+        let pic = dressing::pictures::spectrum_picture(&prob.system, &rep, w, PLOT_SAMPLES)
+            .map_err(|e| UserError::file(file, e))?;
+        let title = picture_title(&prob.title, file);
+        write_picture(path, &crate::plot::spectrum_figure(&title, &pic))?;
+        out.insert("plot".into(), json!(path.display().to_string()));
+    }
     let mut points_raw: Option<String> = None;
     if let Some(desc) = &rep.potential {
         out.insert("potential".into(), json!(desc));
@@ -303,6 +341,9 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
         band_json(bs, &mut out);
     } else if use_floquet {
         out.insert("method".into(), json!("floquet (monodromy at points)"));
+    }
+    if let Some(path) = &args.plot {
+        text += &format!("band diagram drawn in {}\n", path.display());
     }
     if args.json {
         let mut s = serde_json::to_string(&Value::Object(out)).expect("plain JSON");
@@ -599,19 +640,34 @@ pub fn eigen(args: &EigenArgs) -> Result<String, UserError> {
             message: "must be at least 1".into(),
         });
     }
-    let (levels, method) = dressing::spectral::discrete::levels(&spec, args.count)
-        .map_err(|e| UserError::file(file, e))?;
+    let (levels, method) = match &args.plot {
+        Some(path) => {
+            // the first levels' eigenfunctions: at most d per level
+            let funcs = crate::plot::LEVEL_PANELS * spec.potential.dim();
+            let pic = dressing::pictures::levels_picture(&spec, args.count, funcs, 801)
+                .map_err(|e| UserError::file(file, e))?;
+            let title = picture_title(&prob.title, file);
+            write_picture(path, &crate::plot::levels_figure(&title, &pic))?;
+            (pic.levels.levels, pic.method)
+        }
+        None => dressing::spectral::discrete::levels(&spec, args.count)
+            .map_err(|e| UserError::file(file, e))?,
+    };
     if args.json {
         Ok(serde_json::to_string(&json!({
             "problem": file.display().to_string(),
             "potential": spec.description,
             "method": method,
             "levels": levels_json(&levels),
+            "plot": args.plot.as_ref().map(|p| p.display().to_string()),
         }))
         .expect("plain JSON")
             + "\n")
     } else {
         let mut s = format!("{}\n{method}\n", spec.description);
+        if let Some(p) = &args.plot {
+            s += &format!("levels and eigenfunctions drawn in {}\n", p.display());
+        }
         for l in &levels {
             s += &format!(
                 "  λ = {:.12}  multiplicity {}  (error ≤ {:.1e})\n",

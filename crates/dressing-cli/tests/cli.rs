@@ -140,7 +140,12 @@ fn every_example_runs_and_keeps_its_invariants() {
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();
         assert_eq!(header[0], "x");
         let rows: Vec<&str> = lines.collect();
-        assert_eq!(rows.len() as u64, v["output_points"].as_u64().unwrap());
+        // one row per output point, and one per pole crossed (its x, the rest empty)
+        let poles = v["poles"].as_array().map_or(0, |p| p.len());
+        assert_eq!(
+            rows.len() as u64,
+            v["output_points"].as_u64().unwrap() + poles as u64
+        );
         for r in &rows {
             assert_eq!(r.split(',').count(), header.len());
             assert!(!r.to_lowercase().contains("nan"));
@@ -198,6 +203,8 @@ fn simulate_past_poles_crosses_the_reference_pole() {
             .unwrap()
             .lines()
             .skip(1)
+            // (a pole crossed is a row of its own: its x, the other fields empty)
+            .filter(|l| !l.ends_with(",,"))
             .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
             .collect()
     };
