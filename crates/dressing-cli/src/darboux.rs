@@ -52,6 +52,7 @@ pub fn darboux(args: &DarbouxArgs) -> Result<String, UserError> {
             ))
         }
     };
+    crate::output::check_not_input(&args.out, &[file])?;
     let u = spec.potential.clone();
     let t = u.period().ok_or_else(|| {
         UserError::file(file, "darboux needs a periodic potential (give `period`)")
@@ -59,12 +60,20 @@ pub fn darboux(args: &DarbouxArgs) -> Result<String, UserError> {
     if !args.beta.is_finite() {
         return Err(UserError::usage("--beta must be a finite number"));
     }
-    // (each sample is a row of the written table; a million is already ~100 MB of text)
-    if !(8..=1_000_000).contains(&args.samples) {
+    // each sample is d² entries of about 48 characters in the written table, which must stay
+    // readable as a problem file
+    let d = u.dim();
+    let max_samples = (dressing::limits::MAX_PROBLEM_BYTES / (48 * d * d)).max(8);
+    if !(8..=max_samples).contains(&args.samples) {
         return Err(UserError {
             file: None,
             field: Some("--samples".into()),
-            message: format!("must be between 8 and 1,000,000, found {}", args.samples),
+            message: format!(
+                "must be between 8 and {max_samples} for a {d}×{d} potential (the table \
+                 written must stay under the {} MiB limit of a problem file), found {}",
+                dressing::limits::MAX_PROBLEM_BYTES >> 20,
+                args.samples
+            ),
         });
     }
     let dt = DarbouxTransform::below_spectrum(u.clone(), args.beta).map_err(|e| match e {

@@ -50,6 +50,10 @@ pub struct SimulateArgs {
     /// runs only).
     #[arg(long)]
     pub past_poles: bool,
+    /// Largest number of steps [default: 8e6/d³ between 1e4 and 1e6, a few seconds of work
+    /// for a system of dimension d]; a run that needs more stops there and says so.
+    #[arg(long)]
+    pub max_steps: Option<usize>,
 }
 
 impl SimulateArgs {
@@ -64,6 +68,7 @@ impl SimulateArgs {
             step: self.step,
             output_step: self.dx,
             past_poles: self.past_poles.then_some(true),
+            max_steps: self.max_steps,
         }
     }
 }
@@ -88,7 +93,8 @@ fn user_error(args: &SimulateArgs, e: SimulateError) -> UserError {
                     UserError {
                         file: None,
                         field: Some(flag),
-                        message,
+                        // (the library names the setting; here it is an option)
+                        message: message.replace("raise max_steps", "raise --max-steps"),
                     }
                 }
             }
@@ -103,10 +109,23 @@ fn user_error(args: &SimulateArgs, e: SimulateError) -> UserError {
 
 /// Run the command; returns the text for stdout, or an error paragraph (exit status 2).
 pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
+    if let Some(out) = &args.out {
+        crate::output::check_not_input(out, &[&args.problem])?;
+    }
     let prob = load::load(&args.problem)?;
     let t0 = Instant::now();
-    let run =
-        dressing::simulate::simulate(&prob, &args.options()).map_err(|e| user_error(args, e))?;
+    let bar = crate::progress::Bar::new("simulate");
+    let mut shown = 0usize;
+    let run = dressing::simulate::simulate_with_progress(&prob, &args.options(), &mut |f| {
+        // (the bar in permille, redrawn only when that changes)
+        let permille = (f.clamp(0.0, 1.0) * 1000.0) as usize;
+        if permille != shown {
+            shown = permille;
+            bar.set(permille, 1000);
+        }
+    });
+    bar.finish();
+    let run = run.map_err(|e| user_error(args, e))?;
     let elapsed = t0.elapsed().as_secs_f64();
     let (traj, spec, complex) = (&run.trajectory, &run.spec, run.complex);
     let (kind, dim) = (run.system, run.dim);
@@ -179,13 +198,40 @@ pub fn simulate(args: &SimulateArgs) -> Result<String, UserError> {
         };
         // the summary of what was computed still goes to stdout, before the error paragraph
         print!("{summary}");
+        let hint = if stopped_by_step_limit(&run) {
+            let given = args.max_steps.is_some() || prob.integrate.max_steps.is_some();
+            format!(
+                " The limit was {} steps ({}); raise it with --max-steps N (or max_steps = N \
+                 in [integrate]), or shorten the interval.",
+                run.spec.max_steps,
+                if given {
+                    "as given"
+                } else {
+                    "the default for this dimension, a few seconds of work"
+                }
+            )
+        } else {
+            String::new()
+        };
         return Err(UserError {
             file: Some(args.problem.clone()),
             field: None,
-            message: format!("the integration stopped early: {e}. {kept}"),
+            message: format!("the integration stopped early: {e}. {kept}{hint}"),
         });
     }
     Ok(summary)
+}
+
+/// Whether the run (or its continuation past poles) stopped at the step limit.
+fn stopped_by_step_limit(run: &Simulation) -> bool {
+    use dressing::ode::OdeError;
+    matches!(run.trajectory.stop, Some(OdeError::TooManySteps { .. }))
+        || matches!(
+            run.continuation.as_ref().and_then(|c| c.stop.as_ref()),
+            Some(dressing::painleve::PainleveError::Ode(
+                OdeError::TooManySteps { .. }
+            ))
+        )
 }
 
 /// Names of the invariant columns: real systems one per invariant, complex ones re/im pairs.

@@ -40,12 +40,13 @@ pub struct SpectrumArgs {
     #[arg(long)]
     pub check: bool,
     /// Magnus order of a Magnus monodromy (points of complex potentials, or --scan magnus):
-    /// 4 or 6.
-    #[arg(long, default_value_t = 6)]
-    pub order: usize,
-    /// Target relative accuracy of a Magnus monodromy [default: 1e-13].
-    #[arg(long, default_value_t = 1e-13, hide_default_value = true)]
-    pub tol: f64,
+    /// 4 or 6 [default: 6]; refused where no Magnus monodromy is used.
+    #[arg(long)]
+    pub order: Option<usize>,
+    /// Target relative accuracy of the monodromy of the points [default: 1e-13]; below 1e-13
+    /// a Magnus monodromy serves them; refused where the points are not computed.
+    #[arg(long)]
+    pub tol: Option<f64>,
     /// Monodromy for the points of --at with a real potential: window (Chebyshev
     /// interpolants of block propagators, the points grouped into shared windows, about
     /// 1e-14 relative) or magnus (one exponential per Magnus step and λ).
@@ -174,7 +175,16 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
             ),
         });
     }
-    let order = match args.order {
+    if args.tol.is_some() && points.is_none() {
+        return Err(UserError {
+            file: None,
+            field: Some("--tol".into()),
+            message: "sets the accuracy of the monodromy of the points of --at; the band \
+                      structure of --lambda has its own certified error"
+                .into(),
+        });
+    }
+    let order = match args.order.unwrap_or(6) {
         4 => MagnusOrder::Four,
         6 => MagnusOrder::Six,
         o => {
@@ -192,7 +202,7 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
         points: PointOptions {
             window: scan == "window",
             order,
-            tol: args.tol,
+            tol: args.tol.unwrap_or(1e-13),
         },
     };
     let rep =
@@ -212,6 +222,21 @@ pub fn spectrum(args: &SpectrumArgs) -> Result<String, UserError> {
                 };
                 UserError::file(file, msg)
             })?;
+    // an order given for a computation that used no Magnus monodromy would be ignored
+    let magnus_used = rep
+        .points
+        .as_ref()
+        .is_some_and(|p| matches!(p.monodromy, PointsMonodromy::Magnus { .. }));
+    if args.order.is_some() && !magnus_used {
+        return Err(UserError {
+            file: None,
+            field: Some("--order".into()),
+            message: "applies to a Magnus monodromy, and none was used here (the points of a \
+                      real potential use the window monodromy unless --scan magnus or a --tol \
+                      below 1e-13 is given; the band structure uses Hill matrices)"
+                .into(),
+        });
+    }
     let mut out = serde_json::Map::new();
     out.insert("problem".into(), json!(file.display().to_string()));
     let mut text = String::new();
@@ -613,9 +638,15 @@ pub fn eigen(args: &EigenArgs) -> Result<String, UserError> {
     } else {
         let mut s = format!("{}\n{method}\n", spec.description);
         for l in &levels {
+            // fixed-point digits for levels of ordinary size, scientific for tiny or huge ones
+            let lambda = if l.lambda == 0.0 || (1e-3..1e9).contains(&l.lambda.abs()) {
+                format!("{:.12}", l.lambda + 0.0)
+            } else {
+                format!("{:.12e}", l.lambda)
+            };
             s += &format!(
-                "  λ = {:.12}  multiplicity {}  (error ≤ {:.1e})\n",
-                l.lambda, l.multiplicity, l.error
+                "  λ = {lambda}  multiplicity {}  (error ≤ {:.1e})\n",
+                l.multiplicity, l.error
             );
         }
         Ok(s)

@@ -249,7 +249,15 @@ fn malformed_toml() {
 fn unknown_key() {
     let text = CHAIN_OK.replace("alpha = 0", "alpha = 0\ngamma = 3");
     let (st, _, err) = simulate_text(&text, &[]);
-    assert_user_error(st, &err, &["problem.toml", "unknown field `gamma`", "line"]);
+    assert_user_error(
+        st,
+        &err,
+        &[
+            "problem.toml",
+            "field `chain.gamma`: unknown key gamma",
+            "line",
+        ],
+    );
 }
 
 #[test]
@@ -850,7 +858,10 @@ fn expression_that_does_not_parse() {
     assert_user_error(
         st,
         &err,
-        &["`potential.U[1][1]`", "\"cos(x\" does not parse"],
+        &[
+            "`potential.U[1][1]`",
+            "\"cos(x\" is not a valid expression: its parentheses do not match",
+        ],
     );
 }
 
@@ -1092,4 +1103,138 @@ fn darboux_refuses_a_beta_inside_the_spectrum() {
         assert_user_error(o.status.code().unwrap(), &err, &["option `--samples`", n]);
         assert!(!out.exists());
     }
+}
+
+#[test]
+fn out_writes_through_links_and_refuses_what_is_not_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let ex = root().join("examples/top-2d.toml");
+    let ex = ex.to_str().unwrap();
+    // a link to a file: the file gets the trajectory, the link stays a link
+    let target = write(dir.path(), "target.csv", "old\n");
+    let link = dir.path().join("link.csv");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    run_ok(&["simulate", ex, "--out", link.to_str().unwrap()]);
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::read_to_string(&target).unwrap().starts_with("x,"));
+    // a pipe and a folder are not replaced (as root, /dev/null was turned into a CSV)
+    let fifo = dir.path().join("fifo");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    let mut not_files = vec![dir.path().to_path_buf()];
+    if made.is_ok_and(|s| s.success()) {
+        not_files.push(fifo.clone());
+    }
+    for p in &not_files {
+        let o = run(&["simulate", ex, "--out", p.to_str().unwrap()]);
+        assert_user_error(
+            o.status.code().unwrap_or(-1),
+            &String::from_utf8_lossy(&o.stderr),
+            &["not a regular file"],
+        );
+    }
+    if not_files.len() == 2 {
+        use std::os::unix::fs::FileTypeExt;
+        assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    }
+}
+
+#[test]
+fn out_equal_to_the_input_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("examples/top-2d.toml")).unwrap();
+    let p = write(dir.path(), "problem.toml", &text);
+    let link = dir.path().join("other-name.toml");
+    std::os::unix::fs::symlink(&p, &link).unwrap();
+    for out in [p.clone(), link] {
+        let o = run(&[
+            "simulate",
+            p.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_user_error(
+            o.status.code().unwrap_or(-1),
+            &String::from_utf8_lossy(&o.stderr),
+            &["replace the input"],
+        );
+    }
+    let pm = write(
+        dir.path(),
+        "pm.toml",
+        "[potential]\nname = \"pseudo-mathieu\"\nA = 1\n",
+    );
+    let o = run(&[
+        "darboux",
+        pm.to_str().unwrap(),
+        "--beta",
+        "-5",
+        "--out",
+        pm.to_str().unwrap(),
+    ]);
+    assert_user_error(
+        o.status.code().unwrap_or(-1),
+        &String::from_utf8_lossy(&o.stderr),
+        &["replace the input"],
+    );
+    // the inputs are untouched
+    assert_eq!(std::fs::read_to_string(&p).unwrap(), text);
+    assert!(std::fs::read_to_string(&pm)
+        .unwrap()
+        .contains("pseudo-mathieu"));
+}
+
+#[test]
+fn the_step_limit_is_named_with_the_option_that_raises_it() {
+    let text = "[top]\nJ = [1e15, 2, 3]\nOmega = [[0, 0, 1], [0, 0, 1], [-1, -1, 0]]\n\
+                P = [[8, 1, 2], [1, 0, 1], [2, 1, -8]]\n";
+    let (status, stdout, stderr) = simulate_text(text, &[]);
+    assert_user_error(status, &stderr, &["296296 steps", "--max-steps", "default"]);
+    // what was computed is still summarised, without a NaN
+    assert!(
+        stdout.contains("invariant") && !stdout.contains("NaN"),
+        "{stdout}"
+    );
+    let (status, _, stderr) = simulate_text(text, &["--max-steps", "100"]);
+    assert_user_error(status, &stderr, &["100 steps", "as given"]);
+    let (status, _, stderr) = simulate_text(text, &["--method", "rk4", "--step", "1e-7"]);
+    assert_user_error(status, &stderr, &["--step", "--max-steps"]);
+}
+
+#[test]
+fn options_that_would_be_ignored_are_refused() {
+    let pm = root().join("examples/potential-pseudo-mathieu.toml");
+    let pm = pm.to_str().unwrap();
+    let o = run(&["spectrum", pm, "--at", "0.3", "--order", "4"]);
+    assert_user_error(
+        o.status.code().unwrap_or(-1),
+        &String::from_utf8_lossy(&o.stderr),
+        &["--order", "Magnus"],
+    );
+    let o = run(&["spectrum", pm, "--lambda", "0:2", "--tol", "1e-10"]);
+    assert_user_error(
+        o.status.code().unwrap_or(-1),
+        &String::from_utf8_lossy(&o.stderr),
+        &["--tol"],
+    );
+    // with a Magnus monodromy the order is used
+    run_ok(&[
+        "spectrum", pm, "--at", "0.3", "--order", "4", "--scan", "magnus",
+    ]);
+}
+
+#[test]
+fn tiny_and_extreme_levels_print_as_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "osc.toml",
+        "[potential]\nname = \"exotic-oscillator\"\nalpha = 1e-40\nk = 1e-40\n",
+    );
+    let o = run_ok(&["eigen", p.to_str().unwrap(), "--count", "2"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(!out.contains("NaN") && !out.contains("-0.000"), "{out}");
+    assert!(!out.contains("0.0000000000000000"), "{out}");
 }

@@ -63,7 +63,7 @@ fn complex_matrix<'py>(
 
 /// Integrate a problem: options as in the command line's `simulate`.
 #[pyfunction]
-#[pyo3(signature = (text, x_start=None, x_end=None, method=None, rtol=None, atol=None, step=None, dx=None, past_poles=None))]
+#[pyo3(signature = (text, x_start=None, x_end=None, method=None, rtol=None, atol=None, step=None, dx=None, past_poles=None, max_steps=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -76,6 +76,7 @@ fn simulate<'py>(
     step: Option<f64>,
     dx: Option<f64>,
     past_poles: Option<bool>,
+    max_steps: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = problem(text)?;
     let opts = RunSettings {
@@ -87,6 +88,7 @@ fn simulate<'py>(
         step,
         output_step: dx,
         past_poles,
+        max_steps,
     };
     let run = py
         .detach(|| dressing::simulate::simulate(&p, &opts))

@@ -76,7 +76,7 @@ impl Errs {
 }
 
 fn errs(top: &Top, inv0: &[Invariant], y: &[f64]) -> Errs {
-    let s = top.unpack(y);
+    let s = top.try_unpack(y).unwrap();
     let inv = top_invariants(top, &s, true);
     let mut e = Errs::default();
     for (a, b) in inv0.iter().zip(&inv) {
@@ -107,7 +107,7 @@ struct Row {
 fn split_accuracy(order: SplittingOrder, h: f64, ns: &[usize]) -> Vec<Errs> {
     let top = Top::new(j3(), true).unwrap();
     let y0 = top.pack(&state3());
-    let inv0 = top_invariants(&top, &top.unpack(&y0), true);
+    let inv0 = top_invariants(&top, &top.try_unpack(&y0).unwrap(), true);
     let mut sp = TopSplitting::new(j3(), order, true).unwrap();
     let nmax = *ns.last().unwrap();
     let mut env = Errs::default();
@@ -154,7 +154,7 @@ fn dop_accuracy(rtol: f64, ts: &[f64]) -> (Vec<Errs>, usize) {
     let mut top = Top::new(j3(), true).unwrap();
     let y0 = top.pack(&state3());
     let top2 = top.clone();
-    let inv0 = top_invariants(&top2, &top2.unpack(&y0), true);
+    let inv0 = top_invariants(&top2, &top2.try_unpack(&y0).unwrap(), true);
     let mut dop = Dop853::new(dop_opts(rtol));
     let tmax = *ts.last().unwrap();
     let dt = (SAMPLE as f64 * H).min(ts[0]);
@@ -196,7 +196,7 @@ fn rk4_accuracy(ns: &[usize]) -> Vec<Errs> {
     let mut top = Top::new(j3(), true).unwrap();
     let top2 = top.clone();
     let y0 = top.pack(&state3());
-    let inv0 = top_invariants(&top2, &top2.unpack(&y0), true);
+    let inv0 = top_invariants(&top2, &top2.try_unpack(&y0).unwrap(), true);
     let nmax = *ns.last().unwrap();
     let mut env = Errs::default();
     let mut out = Vec::new();
@@ -386,7 +386,7 @@ fn trace_powers(b: &CMat) -> Vec<Complex64> {
 /// max_k |tr B^k − tr B_0^k| / ‖B_0‖_F^k, the others as the relative change of every curve
 /// coefficient with a μ-power > 0 (`lax::chain_invariants`).
 fn chain_errs(c: &CMat, inv0: &[Invariant], b0: &CMat, x: f64, y: &[f64]) -> (f64, f64) {
-    let s = ChainState::unpack(c.nrows(), y);
+    let s = ChainState::try_unpack(c.nrows(), y).unwrap();
     let (t0, t) = (trace_powers(b0), trace_powers(&s.b));
     let nb = b0.norm();
     let eb = t0

@@ -24,6 +24,14 @@ pub enum ChainError {
     /// The matrix C is unusable (not square, not finite, or violating (nondeg)).
     #[error("{0}")]
     Linalg(#[from] LinalgError),
+    /// A packed state of the wrong length.
+    #[error("a packed state of this chain has {expected} entries, found {got}")]
+    PackedLength {
+        /// The length of a packed state.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
     /// A matrix of the state has the wrong size.
     #[error("{name} is {rows}×{cols}, but C is {d}×{d}")]
     Shape {
@@ -73,8 +81,21 @@ impl ChainState {
         y
     }
 
-    /// Inverse of [`ChainState::pack`] for dimension d.
-    pub fn unpack(d: usize, y: &[f64]) -> Self {
+    /// Inverse of [`ChainState::pack`] for dimension d: `y` must have 4d² entries
+    /// ([`ChainError::PackedLength`] otherwise).
+    pub fn try_unpack(d: usize, y: &[f64]) -> Result<Self, ChainError> {
+        let expected = 4 * d * d;
+        if y.len() != expected {
+            return Err(ChainError::PackedLength {
+                expected,
+                got: y.len(),
+            });
+        }
+        Ok(Self::unpack(d, y))
+    }
+
+    /// [`ChainState::try_unpack`] for a `y` of the right length (packed by the crate).
+    pub(crate) fn unpack(d: usize, y: &[f64]) -> Self {
         let n = 2 * d * d;
         ChainState {
             f: unpack_matrix(d, &y[..n]),
@@ -93,16 +114,17 @@ pub fn pack_matrix(a: &CMat, out: &mut Vec<f64>) {
     }
 }
 
-/// Read a d×d complex matrix packed by [`pack_matrix`].
-pub fn unpack_matrix(d: usize, y: &[f64]) -> CMat {
+/// Read a d×d complex matrix packed by [`pack_matrix`] (`y` has at least 2d² entries).
+pub(crate) fn unpack_matrix(d: usize, y: &[f64]) -> CMat {
     CMat::from_fn(d, d, |i, j| {
         let k = 2 * (i * d + j);
         Complex64::new(y[k], y[k + 1])
     })
 }
 
-/// Read a d×d complex matrix packed by [`pack_matrix`] into `a` (no allocation).
-pub fn unpack_into(d: usize, y: &[f64], a: &mut CMat) {
+/// Read a d×d complex matrix packed by [`pack_matrix`] into `a` (no allocation; `y` has at
+/// least 2d² entries and `a` is d×d).
+pub(crate) fn unpack_into(d: usize, y: &[f64], a: &mut CMat) {
     for i in 0..d {
         for j in 0..d {
             let k = 2 * (i * d + j);
@@ -112,7 +134,7 @@ pub fn unpack_into(d: usize, y: &[f64], a: &mut CMat) {
 }
 
 /// Write a complex matrix as in [`pack_matrix`] into a slice of length 2d² (no allocation).
-pub fn pack_into(a: &CMat, out: &mut [f64]) {
+pub(crate) fn pack_into(a: &CMat, out: &mut [f64]) {
     let d = a.nrows();
     for i in 0..d {
         for j in 0..d {
@@ -403,8 +425,21 @@ impl PeriodicChain {
         y
     }
 
-    /// Inverse of [`PeriodicChain::pack`].
-    pub fn unpack(&self, y: &[f64]) -> (Vec<CMat>, Vec<CMat>) {
+    /// Inverse of [`PeriodicChain::pack`]: `y` must have 4Nd² entries
+    /// ([`ChainError::PackedLength`] otherwise).
+    pub fn try_unpack(&self, y: &[f64]) -> Result<(Vec<CMat>, Vec<CMat>), ChainError> {
+        let expected = 4 * self.n * self.dim() * self.dim();
+        if y.len() != expected {
+            return Err(ChainError::PackedLength {
+                expected,
+                got: y.len(),
+            });
+        }
+        Ok(self.unpack(y))
+    }
+
+    /// [`PeriodicChain::try_unpack`] for a `y` of the right length.
+    pub(crate) fn unpack(&self, y: &[f64]) -> (Vec<CMat>, Vec<CMat>) {
         let d = self.dim();
         let m = 2 * d * d;
         let n = self.n;

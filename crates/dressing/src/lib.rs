@@ -75,6 +75,7 @@ mod dd;
 pub mod error;
 pub mod exact;
 pub mod lax;
+pub mod limits;
 pub mod linalg;
 pub mod ode;
 pub mod painleve;

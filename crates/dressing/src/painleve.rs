@@ -74,6 +74,20 @@ pub enum PainleveError {
     /// The continuation arguments are invalid.
     #[error("invalid input: {0}")]
     InvalidInput(String),
+    /// The dense output kept to sample the run would pass
+    /// [`crate::limits::MAX_DENSE_BYTES`].
+    #[error(
+        "the continuation stopped at x = {x} after {steps} steps: their dense output would \
+         take more than {limit_mib} MiB (a state this stiff needs a shorter interval)"
+    )]
+    DenseOutputLimit {
+        /// Where the run stopped.
+        x: f64,
+        /// The steps kept.
+        steps: usize,
+        /// The limit in MiB.
+        limit_mib: usize,
+    },
     /// A detour around a pole failed for every radius tried.
     #[error("the detour around the pole near x = {pole} failed: {source}")]
     DetourFailed {
@@ -621,7 +635,8 @@ fn detour(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContinuationOptions {
     /// Integrator options (on the real line their `blowup_norm` is replaced by the
-    /// `detect_norm` criterion; the detours use them as they are).
+    /// `detect_norm` criterion; the detours use them as they are). Their `max_steps` bounds
+    /// the steps of the whole continuation on the real line, all stretches together.
     pub ode: Dop853Options,
     /// A run on the real line stops at a suspected pole when the state's max-norm exceeds
     /// this times `max(1, max-norm at the start of the real segment)`.
@@ -812,12 +827,52 @@ pub fn continue_past_poles_partial(
             });
         }};
     }
+    // the step budget of the whole continuation, and the memory of the dense output kept
+    let budget = opts.ode.max_steps;
+    let mut used = 0usize;
+    let bytes_per_step = 8 * (8 * n + 3);
+    let max_kept = (crate::limits::MAX_DENSE_BYTES / bytes_per_step).max(1);
+    let mut kept = 0usize;
     loop {
+        if used >= budget {
+            stop!(PainleveError::Ode(OdeError::TooManySteps {
+                x,
+                max_steps: budget,
+            }))
+        }
         let y0 = s.pack();
         ode.blowup_norm = opts.detect_norm * max_norm(&y0).max(1.0);
+        ode.max_steps = budget - used;
+        let mut full = false;
         let res = Dop853::new(ode).solve(chain, x, &y0, x_end, &mut [], |st| {
+            used += 1;
+            kept += 1;
+            if kept > max_kept {
+                full = true;
+                return Control::Stop;
+            }
             dense.push(st);
             Control::Continue
+        });
+        if full {
+            let at = if dense.n_steps() > 0 {
+                dense.x_range().1
+            } else {
+                x
+            };
+            stop!(PainleveError::DenseOutputLimit {
+                x: at,
+                steps: kept - 1,
+                limit_mib: crate::limits::MAX_DENSE_BYTES >> 20,
+            })
+        }
+        let res = res.map_err(|e| match e {
+            // the budget is that of the whole continuation
+            OdeError::TooManySteps { x, .. } => OdeError::TooManySteps {
+                x,
+                max_steps: budget,
+            },
+            e => e,
         });
         let err = match res {
             Ok(out) => {

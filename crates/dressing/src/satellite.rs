@@ -23,6 +23,14 @@ use crate::top::{RMat, Top, TopError, TopState};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SatelliteError {
+    /// A packed state of the wrong length.
+    #[error("a packed state of this satellite has {expected} entries, found {got}")]
+    PackedLength {
+        /// The length of a packed state.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
     /// A point mass sits at the centre of the satellite.
     #[error("point mass {0} is at distance 0 from the centre of mass: R = 0 in (Bel)")]
     AtCentre(usize),
@@ -161,8 +169,21 @@ impl Satellite {
         y
     }
 
-    /// Inverse of [`Satellite::pack`].
-    pub fn unpack(&self, y: &[f64]) -> SatelliteState {
+    /// Inverse of [`Satellite::pack`]: `y` must have 3 + 3·(number of masses) entries
+    /// ([`SatelliteError::PackedLength`] otherwise).
+    pub fn try_unpack(&self, y: &[f64]) -> Result<SatelliteState, SatelliteError> {
+        let expected = 3 + 3 * self.n_masses();
+        if y.len() != expected {
+            return Err(SatelliteError::PackedLength {
+                expected,
+                got: y.len(),
+            });
+        }
+        Ok(self.unpack(y))
+    }
+
+    /// [`Satellite::try_unpack`] for a `y` of the right length.
+    pub(crate) fn unpack(&self, y: &[f64]) -> SatelliteState {
         SatelliteState {
             omega: [y[0], y[1], y[2]],
             p: (0..self.n_masses())

@@ -20,7 +20,8 @@ use crate::painleve::Continuation;
 use crate::splitting::{ChainIsospectral, IsospectralOrder, SplittingOrder, TopSplitting};
 use crate::system::{Problem, RunSettings, System};
 use crate::trajectory::{
-    run, run_past_poles, run_stepper, Method, RunSpec, RunSpecError, Trajectory,
+    run_past_poles, run_stepper_with_progress, run_with_progress, Method, RunSpec, RunSpecError,
+    Trajectory,
 };
 use num_complex::Complex64;
 
@@ -169,11 +170,14 @@ pub fn run_spec(problem: &Problem, opts: &RunSettings) -> Result<RunSpec, Simula
         .output_step
         .or(it.output_step)
         .unwrap_or((x_end - x_start).abs() / 100.0);
+    let (given_steps, _) = pick(&opts.max_steps, &it.max_steps);
+    let max_steps = given_steps.unwrap_or_else(|| default_max_steps(&problem.system));
     let spec = RunSpec {
         x_start,
         x_end,
         method,
         output_step,
+        max_steps,
     };
     spec.validate().map_err(|e| {
         // name the setting the offending number came from
@@ -186,10 +190,18 @@ pub fn run_spec(problem: &Problem, opts: &RunSettings) -> Result<RunSpec, Simula
             RunSpecError::Tolerance { .. } => (opts.atol.is_some(), "atol"),
             RunSpecError::StepUnderflow { .. } => (opts.step.is_some(), "step"),
             RunSpecError::OutputStep(_) => (opts.output_step.is_some(), "output_step"),
-            // (validate checks the numbers of the spec only, never a state)
-            RunSpecError::StateLength { .. } | RunSpecError::StateNonFinite(_) => {
-                return SimulateError::Run(e)
+            RunSpecError::MaxStepsZero => (opts.max_steps.is_some(), "max_steps"),
+            // a fixed step that needs more steps than the limit: the step is what to change
+            // unless the limit was given
+            RunSpecError::TooManySteps { .. } => {
+                if opts.max_steps.or(it.max_steps).is_some() {
+                    (opts.max_steps.is_some(), "max_steps")
+                } else {
+                    (opts.step.is_some(), "step")
+                }
             }
+            // (validate checks the numbers of the spec only, never a state)
+            _ => return SimulateError::Run(e),
         };
         SimulateError::Setting {
             name,
@@ -204,6 +216,16 @@ pub fn run_spec(problem: &Problem, opts: &RunSettings) -> Result<RunSpec, Simula
     Ok(spec)
 }
 
+/// The default step limit of a problem's system: [`crate::limits::default_max_steps`] of its
+/// dimension (for a period-N chain, N·d).
+pub fn default_max_steps(system: &System) -> usize {
+    let d = match system {
+        System::Periodic(c, ..) => c.period() * c.dim(),
+        s => s.dim(),
+    };
+    crate::limits::default_max_steps(d)
+}
+
 fn is_complex_chain(c: &[Complex64], alpha: Complex64, y0: &[f64]) -> bool {
     alpha.im != 0.0
         || c.iter().any(|z| z.im != 0.0)
@@ -214,6 +236,17 @@ fn is_complex_chain(c: &[Complex64], alpha: Complex64, y0: &[f64]) -> bool {
 /// underflow) is not an error: the trajectory keeps what was computed and says why
 /// ([`Simulation::stop_message`]).
 pub fn simulate(problem: &Problem, opts: &RunSettings) -> Result<Simulation, SimulateError> {
+    simulate_with_progress(problem, opts, &mut |_| {})
+}
+
+/// [`simulate`], calling `progress` with the fraction of the interval done (0 to 1) as the
+/// run goes (after every step of DOP853 and RK4, at every output point of the fixed-step
+/// structure-preserving methods; a continuation past poles reports only its end).
+pub fn simulate_with_progress(
+    problem: &Problem,
+    opts: &RunSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Simulation, SimulateError> {
     let spec = run_spec(problem, opts)?;
     let (pp, pp_origin) = pick(&opts.past_poles, &problem.integrate.past_poles);
     let past_poles = pp.unwrap_or(false);
@@ -266,9 +299,13 @@ pub fn simulate(problem: &Problem, opts: &RunSettings) -> Result<Simulation, Sim
                             message: e.to_string(),
                         }
                     })?;
-                let traj = run_stepper(&ch, &y0, &spec, &mut |y, x0, h, n, every, obs| {
-                    stepper.integrate_every(y, x0, h, n, every, obs)
-                })?;
+                let traj = run_stepper_with_progress(
+                    &ch,
+                    &y0,
+                    &spec,
+                    &mut |y, x0, h, n, every, obs| stepper.integrate_every(y, x0, h, n, every, obs),
+                    progress,
+                )?;
                 (traj, complex)
             }
             System::Top(top, s) if matches!(spec.method, Method::Splitting { .. }) => {
@@ -283,9 +320,13 @@ pub fn simulate(problem: &Problem, opts: &RunSettings) -> Result<Simulation, Sim
                         message: e.to_string(),
                     })?;
                 let y0 = top.pack(&s);
-                let traj = run_stepper(&top, &y0, &spec, &mut |y, x0, h, n, every, obs| {
-                    stepper.integrate_every(y, x0, h, n, every, obs)
-                })?;
+                let traj = run_stepper_with_progress(
+                    &top,
+                    &y0,
+                    &spec,
+                    &mut |y, x0, h, n, every, obs| stepper.integrate_every(y, x0, h, n, every, obs),
+                    progress,
+                )?;
                 (traj, false)
             }
             _ if matches!(
@@ -302,6 +343,8 @@ pub fn simulate(problem: &Problem, opts: &RunSettings) -> Result<Simulation, Sim
                 let y0 = s.pack();
                 let complex =
                     is_complex_chain(&ch.c().iter().copied().collect::<Vec<_>>(), ch.alpha(), &y0);
+                // (the state checked as for the other runs, with the same errors)
+                crate::trajectory::check_state(&ch, &y0, &spec)?;
                 let (traj, cont) = run_past_poles(&mut ch, &y0, &spec)
                     .map_err(|e| SimulateError::Continuation(e.to_string()))?;
                 continuation = Some(cont);
@@ -311,21 +354,21 @@ pub fn simulate(problem: &Problem, opts: &RunSettings) -> Result<Simulation, Sim
                 let y0 = s.pack();
                 let complex =
                     is_complex_chain(&ch.c().iter().copied().collect::<Vec<_>>(), ch.alpha(), &y0);
-                (run(&mut ch, &y0, &spec)?, complex)
+                (run_with_progress(&mut ch, &y0, &spec, progress)?, complex)
             }
             System::Periodic(mut ch, fs, bs) => {
                 let y0 = ch.pack(&fs, &bs);
                 let c: Vec<Complex64> = ch.c().iter().copied().collect();
                 let complex = is_complex_chain(&c, ch.alpha(), &y0);
-                (run(&mut ch, &y0, &spec)?, complex)
+                (run_with_progress(&mut ch, &y0, &spec, progress)?, complex)
             }
             System::Top(mut top, s) => {
                 let y0 = top.pack(&s);
-                (run(&mut top, &y0, &spec)?, false)
+                (run_with_progress(&mut top, &y0, &spec, progress)?, false)
             }
             System::Satellite(mut sat, s) => {
                 let y0 = sat.pack(&s);
-                (run(&mut sat, &y0, &spec)?, false)
+                (run_with_progress(&mut sat, &y0, &spec, progress)?, false)
             }
             System::Potential(_) => return Err(SimulateError::NotASystem),
         };

@@ -93,6 +93,9 @@ pub struct RunSettings {
     pub output_step: Option<f64>,
     /// Continue a chain past real poles [default false].
     pub past_poles: Option<bool>,
+    /// The largest number of steps [default [`crate::limits::default_max_steps`] of the
+    /// system's dimension, a few seconds of work].
+    pub max_steps: Option<usize>,
 }
 
 /// A problem: an optional title, the system, and the defaults of a run.

@@ -90,6 +90,28 @@ pub enum TopError {
     /// The dimension is zero.
     #[error("J is empty: the dimension d must be at least 1")]
     Empty,
+    /// A packed state of the wrong length.
+    #[error("a packed state of this top has {expected} entries, found {got}")]
+    PackedLength {
+        /// The length of a packed state.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// The body frame g is not a rotation (g ∈ SO(d): gᵀg = I, det g = 1).
+    #[error(
+        "the body frame g must be a rotation (gᵀg = I and det g = 1, g in SO(d)): the largest \
+         entry of gᵀg − I is {deviation:.3e} (at most {tol:e} allowed; write the entries to \
+         full precision) and det g = {det:.6}"
+    )]
+    NotRotation {
+        /// The largest entry of |gᵀg − I|.
+        deviation: f64,
+        /// The tolerance on it.
+        tol: f64,
+        /// det g.
+        det: f64,
+    },
 }
 
 /// A state of the top: Ω ∈ so(d), P ∈ Sym(d), and optionally the body frame g ∈ SO(d).
@@ -118,6 +140,10 @@ fn check_matrix(a: &RMat, name: &'static str, d: usize) -> Result<(), TopError> 
     }
     Ok(())
 }
+
+/// How far from orthogonal an initial body frame may be: `max |gᵀg − I| ≤ 1e-9` (entries
+/// written to ten digits or more).
+pub const FRAME_TOLERANCE: f64 = 1e-9;
 
 /// Tolerance for (skew-)symmetry of user input: a few ulps of the largest entry, so that
 /// decimal input such as 0.1 / −0.1 (exact negations) passes and real mistakes do not.
@@ -226,6 +252,19 @@ impl Top {
         }
         if let Some(g) = &s.g {
             check_matrix(g, "g", d)?;
+            // the frame is carried as a rotation (g' = gΩ keeps gᵀg = I): a g off SO(d)
+            // by more than the rounding of entries written to 16 digits makes gPgᵀ and the
+            // space-frame quantities wrong by as much
+            let tol = FRAME_TOLERANCE;
+            let deviation = (g.transpose() * g - RMat::identity(d, d)).amax();
+            let det = g.determinant();
+            if !(deviation <= tol && det > 0.0) {
+                return Err(TopError::NotRotation {
+                    deviation,
+                    tol,
+                    det,
+                });
+            }
         }
         Ok(())
     }
@@ -262,8 +301,21 @@ impl Top {
         y
     }
 
-    /// Inverse of [`Top::pack`].
-    pub fn unpack(&self, y: &[f64]) -> TopState {
+    /// Inverse of [`Top::pack`]: `y` must have [`Top::packed_len`] entries
+    /// ([`TopError::PackedLength`] otherwise).
+    pub fn try_unpack(&self, y: &[f64]) -> Result<TopState, TopError> {
+        let expected = self.packed_len();
+        if y.len() != expected {
+            return Err(TopError::PackedLength {
+                expected,
+                got: y.len(),
+            });
+        }
+        Ok(self.unpack(y))
+    }
+
+    /// [`Top::try_unpack`] for a `y` of the right length (packed by the crate).
+    pub(crate) fn unpack(&self, y: &[f64]) -> TopState {
         let d = self.dim();
         let mut omega = RMat::zeros(d, d);
         let mut p = RMat::zeros(d, d);

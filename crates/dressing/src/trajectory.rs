@@ -81,6 +81,10 @@ pub struct RunSpec {
     pub method: Method,
     /// Spacing of the output points (positive).
     pub output_step: f64,
+    /// The largest number of steps (DOP853: accepted and rejected; the fixed-step methods
+    /// are refused up front when they would need more); [`crate::limits::default_max_steps`]
+    /// gives a default that ends in seconds.
+    pub max_steps: usize,
 }
 
 /// Problems with a [`RunSpec`] found before integrating.
@@ -131,6 +135,40 @@ pub enum RunSpecError {
     /// The initial state has an entry that is not finite.
     #[error("entry {0} of the initial state is not a finite number")]
     StateNonFinite(usize),
+    /// The step limit is zero.
+    #[error("the largest number of steps max_steps must be at least 1")]
+    MaxStepsZero,
+    /// A fixed-step run needs more steps than the limit.
+    #[error(
+        "the step h = {step:e} needs {needed} steps over the interval, more than the limit \
+         max_steps = {max} (a limit that keeps a run to seconds); take a larger step or raise \
+         max_steps"
+    )]
+    TooManySteps {
+        /// The step.
+        step: f64,
+        /// Steps needed.
+        needed: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// An invariant of the initial state is not a finite number.
+    #[error(
+        "the invariant {name} of the initial state is {value} in double precision: the state \
+         is too large for it (a power of the state overflows); rescale the state"
+    )]
+    InvariantOverflow {
+        /// The invariant.
+        name: String,
+        /// Its value (infinite or NaN).
+        value: String,
+    },
+}
+
+/// Check that `spec` is valid and that `y0` is a state of `sys` a run can start from: of
+/// the system's size, finite, with finite invariants (what [`run`] checks first).
+pub fn check_state<D: Dynamics>(sys: &D, y0: &[f64], spec: &RunSpec) -> Result<(), RunSpecError> {
+    check_run(sys, y0, spec)
 }
 
 /// Check that `y0` is a finite state of `sys` and that `spec` is valid.
@@ -146,7 +184,27 @@ fn check_run<D: Dynamics>(sys: &D, y0: &[f64], spec: &RunSpec) -> Result<(), Run
     if let Some(k) = y0.iter().position(|v| !v.is_finite()) {
         return Err(RunSpecError::StateNonFinite(k));
     }
+    if let Some(i) = sys
+        .invariants(spec.x_start, y0)
+        .into_iter()
+        .find(|i| !(i.value.re.is_finite() && i.value.im.is_finite()))
+    {
+        return Err(RunSpecError::InvariantOverflow {
+            name: i.name,
+            value: if i.value.im == 0.0 {
+                format!("{}", i.value.re)
+            } else {
+                format!("{}", i.value)
+            },
+        });
+    }
     Ok(())
+}
+
+/// The first invariant that is not a finite number, if any.
+fn overflowed(inv: &[Invariant]) -> Option<&Invariant> {
+    inv.iter()
+        .find(|i| !(i.value.re.is_finite() && i.value.im.is_finite()))
 }
 
 /// Largest number of RK4 steps of one run.
@@ -194,7 +252,18 @@ impl RunSpec {
                         max: MAX_FIXED_STEPS,
                     });
                 }
+                let needed = ((len / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+                if needed > self.max_steps {
+                    return Err(RunSpecError::TooManySteps {
+                        step,
+                        needed,
+                        max: self.max_steps,
+                    });
+                }
             }
+        }
+        if self.max_steps == 0 {
+            return Err(RunSpecError::MaxStepsZero);
         }
         let o = self.output_step;
         if !(o.is_finite() && o > 0.0) || len / o > 1e7 {
@@ -297,6 +366,10 @@ impl Trajectory {
             return;
         }
         let inv = sys.invariants(x, &y);
+        if overflowed(&inv).is_some() {
+            // no point with an invariant that is not a number
+            return;
+        }
         self.track_drift(&inv);
         self.xs.push(x);
         self.states.push(y);
@@ -342,26 +415,47 @@ struct Recorder<'a, D: Dynamics> {
 }
 
 impl<D: Dynamics> Recorder<'_, D> {
-    fn record(&mut self, x: f64, y: &[f64]) {
+    /// Record the point, unless an invariant has overflowed there: then nothing is recorded
+    /// and the error says which ([`OdeError::InvariantOverflow`]).
+    fn record(&mut self, x: f64, y: &[f64]) -> Result<(), OdeError> {
         let inv = self.sys.invariants(x, y);
+        if let Some(i) = overflowed(&inv) {
+            return Err(OdeError::InvariantOverflow {
+                x,
+                name: i.name.clone(),
+            });
+        }
         self.traj.track_drift(&inv);
         self.traj.xs.push(x);
         self.traj.states.push(y.to_vec());
         self.traj
             .invariants
             .push(inv.into_iter().map(|i| i.value).collect());
+        Ok(())
     }
 }
 
 /// Integrate `sys` from `y0` as `spec` says, sampling at the output points.
 ///
-/// An invalid spec ([`RunSpec::validate`]) or an initial state of the wrong size or with a
-/// non-finite entry is an error; an early stop of the integrator is reported in
-/// [`Trajectory::stop`] with everything computed until then.
+/// An invalid spec ([`RunSpec::validate`]), an initial state of the wrong size or with a
+/// non-finite entry, or one whose invariants overflow, is an error; an early stop of the
+/// integrator (a blow-up, [`RunSpec::max_steps`] used up, an invariant that overflows on the
+/// way) is reported in [`Trajectory::stop`] with everything computed until then.
 pub fn run<D: Dynamics + Clone>(
     sys: &mut D,
     y0: &[f64],
     spec: &RunSpec,
+) -> Result<Trajectory, RunSpecError> {
+    run_with_progress(sys, y0, spec, &mut |_| {})
+}
+
+/// [`run`], calling `progress` with the fraction of the interval done (from 0 to 1) after
+/// every step.
+pub fn run_with_progress<D: Dynamics + Clone>(
+    sys: &mut D,
+    y0: &[f64],
+    spec: &RunSpec,
+    progress: &mut dyn FnMut(f64),
 ) -> Result<Trajectory, RunSpecError> {
     check_run(&*sys, y0, spec)?;
     let observer_sys = sys.clone();
@@ -371,14 +465,19 @@ pub fn run<D: Dynamics + Clone>(
         grid: spec.output_points(),
         next: 1,
     };
-    rec.record(spec.x_start, y0);
+    rec.record(spec.x_start, y0)
+        .expect("the initial invariants are checked to be finite");
     let forward = spec.x_end > spec.x_start;
+    let len = spec.x_end - spec.x_start;
     let mut last_y = y0.to_vec();
+    // an invariant that overflowed at an output point: the run stops there
+    let mut overflow: Option<OdeError> = None;
     let result = match spec.method {
         Method::Dop853 { rtol, atol } => {
             let opts = Dop853Options {
                 rtol,
                 atol,
+                max_steps: spec.max_steps,
                 ..Dop853Options::default()
             };
             let mut integ = Dop853::new(opts);
@@ -408,11 +507,15 @@ pub fn run<D: Dynamics + Clone>(
                         } else {
                             st.eval(xg, &mut buf);
                         }
-                        rec.record(xg, &buf);
+                        if let Err(e) = rec.record(xg, &buf) {
+                            overflow = Some(e);
+                            return Control::Stop;
+                        }
                         rec.next += 1;
                     }
                     rec.traj.x_reached = xn;
                     last_y.copy_from_slice(st.y_new());
+                    progress((xn - spec.x_start) / len);
                     Control::Continue
                 },
             );
@@ -422,19 +525,22 @@ pub fn run<D: Dynamics + Clone>(
             })
         }
         Method::Rk4 { step } => {
-            let len = (spec.x_end - spec.x_start).abs();
-            let n = ((len / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
-            let h = len / n as f64;
+            let n = ((len.abs() / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+            let h = len.abs() / n as f64;
             let every = ((spec.output_step / h).round() as usize).max(1);
             let mut k = 0usize;
             let out = rk4(sys, spec.x_start, y0, spec.x_end, n, |x, y| {
                 k += 1;
-                rec.traj.stats.steps += 1;
                 if k.is_multiple_of(every) || k == n {
-                    rec.record(x, y);
+                    if let Err(e) = rec.record(x, y) {
+                        overflow = Some(e);
+                        return Control::Stop;
+                    }
                 }
+                rec.traj.stats.steps += 1;
                 rec.traj.x_reached = x;
                 last_y.copy_from_slice(y);
+                progress(k as f64 / n as f64);
                 Control::Continue
             });
             rec.traj.stats.rhs_evals = 4 * rec.traj.stats.steps;
@@ -445,6 +551,10 @@ pub fn run<D: Dynamics + Clone>(
              own integrator"
                 .to_string(),
         )),
+    };
+    let result = match overflow {
+        Some(e) => Err(e),
+        None => result,
     };
     let mut traj = rec.traj;
     if let Err(e) = result {
@@ -590,6 +700,18 @@ pub fn run_stepper<D: Dynamics + Clone>(
     spec: &RunSpec,
     integrate: &mut Stepper<'_>,
 ) -> Result<Trajectory, RunSpecError> {
+    run_stepper_with_progress(sys, y0, spec, integrate, &mut |_| {})
+}
+
+/// [`run_stepper`], calling `progress` with the fraction of the interval done (from 0 to 1)
+/// at every output point.
+pub fn run_stepper_with_progress<D: Dynamics + Clone>(
+    sys: &D,
+    y0: &[f64],
+    spec: &RunSpec,
+    integrate: &mut Stepper<'_>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trajectory, RunSpecError> {
     check_run(sys, y0, spec)?;
     let mut rec = Recorder {
         sys,
@@ -597,28 +719,38 @@ pub fn run_stepper<D: Dynamics + Clone>(
         grid: Vec::new(),
         next: 0,
     };
-    rec.record(spec.x_start, y0);
+    rec.record(spec.x_start, y0)
+        .expect("the initial invariants are checked to be finite");
     let step = spec.method.fixed_step().unwrap_or(spec.output_step);
     let len = spec.x_end - spec.x_start;
     let n = ((len.abs() / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
     let h = len / n as f64;
     let every = ((spec.output_step / h.abs()).round() as usize).max(1);
     let mut x_last = spec.x_start;
+    let mut overflow: Option<OdeError> = None;
     let result = integrate(y0, spec.x_start, h, n, every, &mut |k, x, y| {
+        if let Err(e) = rec.record(if k == n { spec.x_end } else { x }, y) {
+            overflow = Some(e);
+            return Control::Stop;
+        }
         rec.traj.stats.steps = k;
-        rec.record(if k == n { spec.x_end } else { x }, y);
         rec.traj.x_reached = x;
         x_last = x;
+        progress(k as f64 / n as f64);
         Control::Continue
     });
     let mut traj = rec.traj;
     traj.stats.steps = n;
-    if let Err(e) = result {
+    let result = match (result, overflow) {
+        (_, Some(e)) => Err(e),
+        (Err(crate::splitting::SplittingError::Diverged { x, .. }), None) => {
+            Err(OdeError::NonFinite { x })
+        }
+        (Err(other), None) => Err(OdeError::InvalidOption(other.to_string())),
+        (Ok(_), None) => Ok(()),
+    };
+    if let Err(err) = result {
         traj.stats.steps = traj.xs.len().saturating_sub(1) * every;
-        let err = match e {
-            crate::splitting::SplittingError::Diverged { x, .. } => OdeError::NonFinite { x },
-            other => OdeError::InvalidOption(other.to_string()),
-        };
         traj.x_reached = x_last;
         traj.stop = Some(err);
     } else {
@@ -653,6 +785,7 @@ pub fn run_past_poles(
     let mut opts = ContinuationOptions::default();
     opts.ode.rtol = rtol;
     opts.ode.atol = atol;
+    opts.ode.max_steps = spec.max_steps;
     // (Chain::dim, the matrix size: `chain.dim()` on `&mut Chain` finds the packed size of
     // the blanket `OdeSystem for &mut T` first)
     let d = Chain::dim(chain);
@@ -665,7 +798,8 @@ pub fn run_past_poles(
         grid: Vec::new(),
         next: 0,
     };
-    rec.record(spec.x_start, y0);
+    rec.record(spec.x_start, y0)
+        .expect("the initial invariants are checked to be finite");
     let mut buf = vec![0.0; y0.len()];
     for &x in spec.output_points().iter().skip(1) {
         if x > cont.x {
@@ -679,8 +813,9 @@ pub fn run_past_poles(
             let (a, b) = s.x_range();
             s.n_steps() > 0 && x >= a && x <= b
         }) {
-            if seg.eval(x, &mut buf).is_some() {
-                rec.record(x, &buf);
+            if seg.eval(x, &mut buf).is_some() && rec.record(x, &buf).is_err() {
+                // (an invariant overflowed: the points after it are left out too)
+                break;
             }
         }
     }

@@ -44,7 +44,7 @@ fn samples(chain: &mut Chain, s0: &ChainState, x0: f64) -> Vec<ChainState> {
     } else {
         s0.pack()
     };
-    out[0] = Some(ChainState::unpack(d, &y_start));
+    out[0] = Some(ChainState::try_unpack(d, &y_start).unwrap());
     next += 1;
     ode.solve(
         &mut *chain,
@@ -55,7 +55,7 @@ fn samples(chain: &mut Chain, s0: &ChainState, x0: f64) -> Vec<ChainState> {
         |st| {
             while next < xs.len() && xs[next] <= st.x_new() {
                 st.eval(xs[next], &mut buf);
-                out[next] = Some(ChainState::unpack(d, &buf));
+                out[next] = Some(ChainState::try_unpack(d, &buf).unwrap());
                 next += 1;
             }
             Control::Continue

@@ -722,7 +722,7 @@ fn the_body_frame_comes_from_eigenfunctions_of_l() {
         for k in 0..=30 {
             let x = x_end * k as f64 / 30.0;
             sol.eval(x, &mut y).unwrap();
-            let st = framed.unpack(&y);
+            let st = framed.try_unpack(&y).unwrap();
             let fr = t.frame(x).unwrap();
             let om = cplx(&st.omega);
             let pp = cplx(&st.p);

@@ -57,7 +57,7 @@ fn integrate(chain: &mut Chain, s0: &ChainState, xs: &[f64]) -> Vec<ChainState> 
             .unwrap();
         y = o.y;
         x = xe;
-        out.push(ChainState::unpack(2, &y));
+        out.push(ChainState::try_unpack(2, &y).unwrap());
     }
     out
 }

@@ -427,7 +427,7 @@ fn scalar_case_closed_form() {
     assert!((back.a[0] - osc.a[0]).abs() < 1e-15 && (back.b[1] - osc.b[1]).abs() < 1e-15);
     let mut chain = sc.chain().unwrap();
     let y = integrate(&mut chain, 0.0, &sc.state(0.0).pack(), 3.0, 1e-13);
-    let st = ChainState::unpack(2, &y);
+    let st = ChainState::try_unpack(2, &y).unwrap();
     let ds = chain.derivative(&st);
     let err = max_abs(&(potential_of_state(&st, &ds) - osc.eval(3.0)));
     let mut worst = 0.0f64;

@@ -64,7 +64,7 @@ proptest! {
         let rtol = 1e-12;
         let y1 = integrate(&mut ch, &s.pack(), 1.0, rtol);
         let i0 = chain_invariants(&cm, alpha, 0.0, &s, true);
-        let i1 = chain_invariants(&cm, alpha, 1.0, &ChainState::unpack(d, &y1), true);
+        let i1 = chain_invariants(&cm, alpha, 1.0, &ChainState::try_unpack(d, &y1).unwrap(), true);
         prop_assert_eq!(i0.len(), d + d * (d + 1));
         let (w, name) = max_drift(&i0, &i1);
         prop_assert!(w < invariant_tol(rtol), "{} drifts by {:e}", name, w);
@@ -83,7 +83,7 @@ proptest! {
         let mut ch = Chain::new(cm.clone(), alpha).unwrap();
         let rtol = 1e-12;
         let y1 = integrate(&mut ch, &s.pack(), 1.0, rtol);
-        let s1 = ChainState::unpack(d, &y1);
+        let s1 = ChainState::try_unpack(d, &y1).unwrap();
         let i0 = chain_invariants(&cm, alpha, 0.0, &s, true);
         let i1 = chain_invariants(&cm, alpha, 1.0, &s1, true);
         prop_assert_eq!(i0.len(), 2 * d);
@@ -106,7 +106,7 @@ proptest! {
         let rtol = 1e-12;
         let y0 = top.pack(&s);
         let y1 = integrate(&mut top, &y0, 1.0, rtol);
-        let s1 = top.unpack(&y1);
+        let s1 = top.try_unpack(&y1).unwrap();
         let i0 = top_invariants(&top, &s, true);
         let i1 = top_invariants(&top, &s1, true);
         let (w, name) = max_drift(&i0, &i1);

@@ -29,7 +29,7 @@ fn run(chain: &mut Chain, s0: &ChainState, x0: f64, x1: f64) -> Vec<(f64, ChainS
     let mut out = vec![(x0, s0.clone())];
     Dop853::new(opts())
         .solve(chain, x0, &s0.pack(), x1, &mut [], |st| {
-            out.push((st.x_new(), ChainState::unpack(2, st.y_new())));
+            out.push((st.x_new(), ChainState::try_unpack(2, st.y_new()).unwrap()));
             Control::Continue
         })
         .expect("integration");
@@ -307,7 +307,9 @@ fn case_b_continuation_past_poles() {
                 continue;
             }
             seg.eval(x, &mut y).unwrap();
-            let i = case.integrals(&ChainState::unpack(2, &y)).unwrap();
+            let i = case
+                .integrals(&ChainState::try_unpack(2, &y).unwrap())
+                .unwrap();
             for (a, b) in [(i.c3, i0.c3), (i.c4, i0.c4), (i.c5, i0.c5)] {
                 worst = worst.max((a - b).norm() / (1.0 + b.norm()));
             }

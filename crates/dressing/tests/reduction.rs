@@ -54,7 +54,7 @@ fn unitary_chain(rng: &mut Rng64, d: usize, complex: bool, alpha: f64) -> Chain 
 fn end_state(ch: &mut Chain, s0: &ChainState) -> ChainState {
     // (Chain::dim, the matrix size, not the packed size of `OdeSystem for &mut Chain`)
     let d = Chain::dim(ch);
-    ChainState::unpack(d, &integrate(ch, &s0.pack(), 1.0))
+    ChainState::try_unpack(d, &integrate(ch, &s0.pack(), 1.0)).unwrap()
 }
 
 /// A state with B = 0 and F = A + Aᵀ (or A + A* when `hermitian`) for a random A of entries of

@@ -184,12 +184,12 @@ fn agrees_with_dop853_in_any_dimension() {
 fn strang_keeps_the_casimirs_over_1e5_steps() {
     let top = Top::new(j3(), false).unwrap();
     let y0 = top.pack(&state3());
-    let inv0 = top_invariants(&top, &top.unpack(&y0), false);
+    let inv0 = top_invariants(&top, &top.try_unpack(&y0).unwrap(), false);
     let mut sp = TopSplitting::new(j3(), SplittingOrder::Two, false).unwrap();
     let n = 100_000;
     let (mut cas, mut h1, mut h2) = (0.0f64, 0.0f64, 0.0f64);
     sp.integrate_every(&y0, 0.0, 0.01, n, 100, |k, _, y| {
-        let inv = top_invariants(&top, &top.unpack(y), false);
+        let inv = top_invariants(&top, &top.try_unpack(y).unwrap(), false);
         for (a, b) in inv0.iter().zip(&inv) {
             let r = a.rel_change(b.value);
             if a.name == "H" {
@@ -225,7 +225,7 @@ fn frame_stays_orthogonal() {
     ] {
         let mut sp = TopSplitting::new(j3(), o, true).unwrap();
         let y = run(&mut sp, &y0, 0.01, n);
-        let def = Top::frame_defect(top.unpack(&y).g.as_ref().unwrap());
+        let def = Top::frame_defect(top.try_unpack(&y).unwrap().g.as_ref().unwrap());
         println!("{}: ‖gᵀg − I‖ = {def:.2e} after {n} steps", o.name());
         assert!(def < 1e-14, "{o:?}: defect {def}");
     }
@@ -234,7 +234,7 @@ fn frame_stays_orthogonal() {
     let top4 = Top::new(j.clone(), true).unwrap();
     let mut sp = TopSplitting::new(j, SplittingOrder::Four, true).unwrap();
     let y = run(&mut sp, &top4.pack(&s), 0.01, 10_000);
-    let def = Top::frame_defect(top4.unpack(&y).g.as_ref().unwrap());
+    let def = Top::frame_defect(top4.try_unpack(&y).unwrap().g.as_ref().unwrap());
     println!("d = 4, order 4: ‖gᵀg − I‖ = {def:.2e} after 1e4 steps");
     assert!(def < 1e-14);
 }
@@ -272,12 +272,12 @@ fn the_body_frame_carries_p_and_the_torque_turns_the_momentum() {
         })
         .unwrap();
         let space_p = |y: &[f64]| {
-            let st = top.unpack(y);
+            let st = top.try_unpack(y).unwrap();
             let g = st.g.unwrap();
             &g * &st.p * g.transpose()
         };
         let momentum = |y: &[f64]| {
-            let st = top.unpack(y);
+            let st = top.try_unpack(y).unwrap();
             let g = st.g.clone().unwrap();
             &g * top.momentum(&st.omega) * g.transpose()
         };
@@ -290,7 +290,7 @@ fn the_body_frame_carries_p_and_the_torque_turns_the_momentum() {
             let x = x_end * k as f64 / n as f64;
             sol.eval(x, &mut y).unwrap();
             worst = worst.max((space_p(&y) - &p0).norm() / pn);
-            let st = top.unpack(&y);
+            let st = top.try_unpack(&y).unwrap();
             let g = st.g.as_ref().unwrap();
             let tq = g * (&st.p * &jm - &jm * &st.p) * g.transpose();
             let w = if k == 0 || k == n {
@@ -459,7 +459,7 @@ fn isospectral_chain_keeps_spec_b() {
     let t0 = trace_powers(&s0.b);
     let nb = s0.b.norm();
     let spec_err = |y: &[f64]| {
-        let t = trace_powers(&ChainState::unpack(3, y).b);
+        let t = trace_powers(&ChainState::try_unpack(3, y).unwrap().b);
         t0.iter()
             .zip(&t)
             .enumerate()

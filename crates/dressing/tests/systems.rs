@@ -50,7 +50,7 @@ proptest! {
         let y = s.pack();
         let mut dy = vec![0.0; y.len()];
         chain.rhs(0.3, &y, &mut dy);
-        let dp = ChainState::unpack(d, &dy);
+        let dp = ChainState::try_unpack(d, &dy).unwrap();
         prop_assert!(rel(&dp.f, &ds.f) < 1e-15 && rel(&dp.b, &ds.b) < 1e-15);
     }
 
@@ -93,7 +93,7 @@ proptest! {
         let y = top.pack(&s);
         let mut dy = vec![0.0; y.len()];
         top.rhs(0.0, &y, &mut dy);
-        let back = top.unpack(&dy);
+        let back = top.try_unpack(&dy).unwrap();
         prop_assert!((back.omega - &dt.omega).norm() < 1e-13 * (1.0 + dt.omega.norm()));
         prop_assert!((back.p - &dt.p).norm() < 1e-14 * (1.0 + dt.p.norm()));
     }

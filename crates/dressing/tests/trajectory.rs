@@ -9,6 +9,7 @@ fn spec(method: Method, output_step: f64) -> RunSpec {
         x_end: 1.0,
         method,
         output_step,
+        max_steps: 100_000,
     }
 }
 

@@ -240,10 +240,14 @@ class Problem:
         step: Optional[float] = None,
         dx: Optional[float] = None,
         past_poles: Optional[bool] = None,
+        max_steps: Optional[int] = None,
     ) -> Simulation:
         """Integrate (chains, tops, satellites); settings left out come from the problem's
-        ``[integrate]`` table, then the defaults (dop853, rtol 1e-12, x from 0 to 10)."""
-        d = _dressing.simulate(self.toml, x_start, x_end, method, rtol, atol, step, dx, past_poles)
+        ``[integrate]`` table, then the defaults (dop853, rtol 1e-12, x from 0 to 10, at most
+        8e6/d**3 steps between 1e4 and 1e6: a few seconds of work)."""
+        d = _dressing.simulate(
+            self.toml, x_start, x_end, method, rtol, atol, step, dx, past_poles, max_steps
+        )
         names = list(d["invariants"].keys())
         return Simulation(
             x=d["x"],

@@ -119,6 +119,18 @@ pub enum OdeError {
     /// An option or an argument is invalid (the message says which and why).
     #[error("invalid input: {0}")]
     InvalidOption(String),
+    /// A first integral of the sampled solution is no longer a finite number (the state grew
+    /// until a power of it in the invariant overflowed); the point is not recorded.
+    #[error(
+        "the invariant {name} overflowed double precision at x = {x} (the state grew too \
+         large for it); the run stops before that point"
+    )]
+    InvariantOverflow {
+        /// Where it happened.
+        x: f64,
+        /// The invariant.
+        name: String,
+    },
 }
 
 /// Work counters of one run.

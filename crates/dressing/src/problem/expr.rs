@@ -38,6 +38,88 @@ pub fn fix_unary_minus(s: &str) -> String {
     out
 }
 
+/// Write every number literal of an expression as a plain decimal, the form the expression
+/// parser reads: `1e3` becomes `1000`, `1.5e-3` becomes `0.0015` (Rust's shortest decimal
+/// that reads back as the same double, so no digit is lost). A literal starts at a digit or
+/// a point that does not continue a name (`x2e3` is a name).
+pub fn plain_literals(s: &str) -> String {
+    let b = s.as_bytes();
+    let mut out = String::with_capacity(s.len());
+    let mut k = 0;
+    while k < b.len() {
+        let c = b[k];
+        let continues_name =
+            k > 0 && (b[k - 1].is_ascii_alphanumeric() || b[k - 1] == b'_' || b[k - 1] >= 0x80);
+        let starts_number =
+            c.is_ascii_digit() || (c == b'.' && k + 1 < b.len() && b[k + 1].is_ascii_digit());
+        if !starts_number || continues_name {
+            // copy one character (whole, for non-ASCII ones)
+            let ch = s[k..].chars().next().expect("k is on a character boundary");
+            out.push(ch);
+            k += ch.len_utf8();
+            continue;
+        }
+        let start = k;
+        while k < b.len() && (b[k].is_ascii_digit() || b[k] == b'.') {
+            k += 1;
+        }
+        // an exponent: e or E, an optional sign, digits
+        if k < b.len() && (b[k] == b'e' || b[k] == b'E') {
+            let mut j = k + 1;
+            if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+                j += 1;
+            }
+            if j < b.len() && b[j].is_ascii_digit() {
+                while j < b.len() && b[j].is_ascii_digit() {
+                    j += 1;
+                }
+                k = j;
+            }
+        }
+        let lit = &s[start..k];
+        match lit.parse::<f64>() {
+            Ok(v) if v.is_finite() && lit.contains(['e', 'E']) => out.push_str(&format!("{v}")),
+            _ => out.push_str(lit),
+        }
+    }
+    out
+}
+
+/// The names an expression may not give a parameter: the variable, the constant and the
+/// functions of the expression language.
+pub const RESERVED_NAMES: &[&str] = &[
+    "x", "pi", "PI", "π", "e", "E", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh",
+    "tanh", "asinh", "acosh", "atanh", "exp", "log", "ln", "log2", "log10", "sqrt", "cbrt", "abs",
+    "signum", "floor", "ceil", "round", "trunc", "fract", "min", "max", "if",
+];
+
+/// A parse failure of the expression parser in the user's words: what the text is and
+/// what an expression may contain (the parser's own messages talk of its internals).
+fn parse_failure(text: &str, internal: &str) -> String {
+    let depth = text.chars().fold(0i64, |d, c| match c {
+        '(' => d + 1,
+        ')' => d - 1,
+        _ => d,
+    });
+    let trimmed = text.trim_end();
+    let what = if depth != 0 || internal.contains("parenthes") {
+        "its parentheses do not match".to_string()
+    } else if trimmed.is_empty() {
+        "it is empty".to_string()
+    } else if trimmed.ends_with(['+', '-', '*', '/', '^']) {
+        "it ends with an operator".to_string()
+    } else if internal.contains("binary operator") {
+        "two operators stand next to each other".to_string()
+    } else {
+        "it is not a formula the parser can read".to_string()
+    };
+    format!(
+        "\"{text}\" is not a valid expression: {what}; an expression is built from numbers \
+         (1.5, 2e-3), x, pi, the parameters of [potential], + - * / ^, parentheses and \
+         functions such as sin, cos, exp, sqrt, e.g. \"1.5*cos(2*x) + 0.3\""
+    )
+}
+
 /// A potential given by expressions.
 pub struct ExprPotential {
     d: usize,
@@ -46,6 +128,10 @@ pub struct ExprPotential {
     entries_imag: Option<Vec<Entry>>,
     period: Option<f64>,
     symmetric: bool,
+    /// The parameters the expressions use.
+    used: std::collections::BTreeSet<String>,
+    /// Whether some expression uses x.
+    uses_x: bool,
 }
 
 impl ExprPotential {
@@ -58,16 +144,20 @@ impl ExprPotential {
         period: Option<f64>,
     ) -> Result<Self, ProblemError> {
         let d = rows.len();
-        let entries = parse_entries("U", rows, d, params)?;
+        let mut used = std::collections::BTreeSet::new();
+        let entries = parse_entries("U", rows, d, params, &mut used)?;
         let entries_imag = rows_imag
-            .map(|r| parse_entries("U_imag", r, d, params))
+            .map(|r| parse_entries("U_imag", r, d, params, &mut used))
             .transpose()?;
+        let uses_x = used.remove("x");
         let mut pot = ExprPotential {
             d,
             entries,
             entries_imag,
             period,
             symmetric: false,
+            used,
+            uses_x,
         };
         // check finiteness and symmetry on a grid (over one period, or on [−10, 10])
         let span = period.unwrap_or(20.0);
@@ -109,6 +199,16 @@ impl ExprPotential {
         Ok(pot)
     }
 
+    /// The parameters of [potential] that the expressions use.
+    pub fn parameters_used(&self) -> &std::collections::BTreeSet<String> {
+        &self.used
+    }
+
+    /// Whether an expression depends on x.
+    pub fn uses_x(&self) -> bool {
+        self.uses_x
+    }
+
     fn entry(&self, imag: bool, i: usize, j: usize, x: f64) -> f64 {
         let entries = if imag {
             match &self.entries_imag {
@@ -130,6 +230,7 @@ fn parse_entries(
     rows: &[Vec<String>],
     d: usize,
     params: &BTreeMap<String, f64>,
+    used: &mut std::collections::BTreeSet<String>,
 ) -> Result<Vec<Entry>, ProblemError> {
     if rows.is_empty() {
         return Err(ProblemError::field(
@@ -157,11 +258,11 @@ fn parse_entries(
         }
         for (j, text) in r.iter().enumerate() {
             let field = format!("potential.{key}[{}][{}]", i + 1, j + 1);
-            let expr = exmex::parse::<f64>(&fix_unary_minus(text)).map_err(|e| {
-                ProblemError::field(&field, format!("\"{text}\" does not parse: {e}"))
-            })?;
+            let expr = exmex::parse::<f64>(&fix_unary_minus(&plain_literals(text)))
+                .map_err(|e| ProblemError::field(&field, parse_failure(text, &e.to_string())))?;
             let mut vars = Vec::new();
             for v in expr.var_names() {
+                used.insert(v.to_string());
                 if v == "x" {
                     vars.push(None);
                 } else if let Some(val) = params.get(v) {
@@ -227,5 +328,19 @@ mod tests {
         assert_eq!(eval("x - 1 - 1", 5.0), 3.0);
         assert_eq!(eval("x / 2 * 4", 1.0), 2.0);
         assert_eq!(eval("-(x + 1)", 1.0), -2.0);
+    }
+
+    #[test]
+    fn scientific_literals_become_plain_decimals() {
+        use super::plain_literals;
+        assert_eq!(plain_literals("1e3*cos(2*x)"), "1000*cos(2*x)");
+        assert_eq!(plain_literals("1.5e0"), "1.5");
+        assert_eq!(plain_literals("2.5E-3 + x2e3"), "0.0025 + x2e3");
+        assert_eq!(plain_literals("3e+2-1e-2"), "300-0.01");
+        // the decimal reads back as the same double
+        let v: f64 = plain_literals("1.2345678901234567e-300").parse().unwrap();
+        assert_eq!(v, 1.2345678901234567e-300);
+        assert_eq!(eval(&plain_literals("1e3*x^2"), 2.0), 4000.0);
+        assert_eq!(eval(&plain_literals("x*1e-1"), 3.0), 3.0 * 0.1);
     }
 }

@@ -22,20 +22,153 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
-/// Read and check the text of a problem file.
+/// The dotted name of the field at a byte offset of a TOML text: the last table header
+/// (`[a.b]`, `[[a]]`) before it and the key written on its line (or, inside a value over
+/// several lines, the key that opened it); `None` when there is none.
+fn field_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    // up to the end of the line holding the offset (an error at the start of a line is
+    // about what that line writes)
+    let line_end = text[offset..].find('\n').map_or(text.len(), |k| offset + k);
+    let through_line = &text[..line_end];
+    let before = &text[..offset];
+    let is_key = |lhs: &str| {
+        !lhs.is_empty()
+            && lhs
+                .chars()
+                .all(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | '.' | '"'))
+    };
+    let mut header = String::new();
+    let mut key: Option<String> = None;
+    for line in through_line.split('\n') {
+        let t = line.trim();
+        if t.starts_with('[') && !t.contains('=') {
+            header = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+            key = None;
+        } else if let Some((lhs, _)) = t.split_once('=') {
+            // `key = …` at the start of a line
+            if is_key(lhs.trim()) {
+                key = Some(lhs.trim().trim_matches('"').to_string());
+            }
+        }
+    }
+    // a key of an inline table before the offset on its line (`{ m = "a", … }`)
+    let line = &before[before.rfind('\n').map_or(0, |k| k + 1)..];
+    if let (Some(open), Some(k)) = (line.rfind('{'), key.as_ref()) {
+        let last = line[open + 1..].rsplit(',').next().unwrap_or("");
+        if let Some((lhs, _)) = last.split_once('=') {
+            if is_key(lhs.trim()) && lhs.trim() != k {
+                key = Some(format!("{k}.{}", lhs.trim()));
+            }
+        }
+    }
+    match (header.is_empty(), key) {
+        (true, None) => None,
+        (true, Some(k)) => Some(k),
+        (false, None) => Some(header),
+        (false, Some(k)) => Some(format!("{header}.{k}")),
+    }
+}
+
+/// What a TOML or serde message says, in the words of the problem file: "invalid type:
+/// string \"ten\", expected f64" becomes "found the string \"ten\" where a number is
+/// expected"; the type names of the code (f64, i64, usize, struct Raw…) do not appear.
+pub(super) fn plain_message(msg: &str) -> String {
+    fn what_expected(e: &str) -> String {
+        let e = e.trim();
+        match e {
+            "f64" | "a f64" | "f32" => "a number".into(),
+            "i64" | "u64" | "usize" | "i32" | "u32" | "an integer" => "an integer".into(),
+            "a boolean" | "bool" => "true or false".into(),
+            "a sequence" => "an array".into(),
+            "a string" | "a borrowed string" => "a string".into(),
+            "a map" => "a table".into(),
+            _ if e.starts_with("struct ") || e.starts_with("a map") => "a table".into(),
+            _ => e.to_string(),
+        }
+    }
+    fn what_found(f: &str) -> String {
+        let f = f.trim();
+        let value = |p: &str| {
+            f.strip_prefix(p)
+                .map(|v| v.trim().trim_matches('`').to_string())
+        };
+        if let Some(v) = value("floating point") {
+            format!("the number {v}")
+        } else if let Some(v) = value("integer") {
+            format!("the integer {v}")
+        } else if let Some(v) = value("string") {
+            format!("the string {v}")
+        } else if let Some(v) = value("boolean") {
+            format!("the value {v}")
+        } else if f == "sequence" {
+            "an array".into()
+        } else if f == "map" {
+            "a table".into()
+        } else {
+            f.to_string()
+        }
+    }
+    let m = msg.trim();
+    for prefix in ["invalid type: ", "invalid value: "] {
+        if let Some(rest) = m.strip_prefix(prefix) {
+            if let Some((found, expected)) = rest.split_once(", expected ") {
+                return format!(
+                    "found {} where {} is expected",
+                    what_found(found),
+                    what_expected(expected)
+                );
+            }
+        }
+    }
+    if let Some(rest) = m.strip_prefix("unknown field ") {
+        if let Some((name, expected)) = rest.split_once(", expected ") {
+            return format!(
+                "unknown key {}; the keys here are {}",
+                name.replace('`', ""),
+                expected.replace('`', "").replace("one of ", "")
+            );
+        }
+    }
+    if let Some(rest) = m.strip_prefix("missing field ") {
+        return format!("the key {} is required here", rest.replace('`', ""));
+    }
+    m.to_string()
+}
+
+/// Read and check the text of a problem file (at most
+/// [`crate::limits::MAX_PROBLEM_BYTES`]).
 pub fn from_toml(text: &str) -> Result<Problem, ProblemError> {
+    let limit = crate::limits::MAX_PROBLEM_BYTES;
+    if text.len() > limit {
+        return Err(ProblemError::new(format!(
+            "the problem file has {} bytes, more than the limit of {} MiB (reading TOML takes \
+             about fifty times its size in memory); a tabulated potential that large has far \
+             more samples than its spectrum needs",
+            text.len(),
+            limit >> 20
+        )));
+    }
     let raw: RawProblem = toml::from_str(text).map_err(|e| {
-        let at = e
-            .span()
-            .map(|s| {
-                let (l, c) = line_col(text, s.start);
-                format!(" at line {l}, column {c}")
-            })
-            .unwrap_or_default();
-        ProblemError::new(format!(
-            "the problem file is not valid{at}: {}",
-            e.message().trim()
-        ))
+        let msg = plain_message(e.message());
+        match e.span() {
+            Some(sp) => {
+                let (l, c) = line_col(text, sp.start);
+                // a mistake in a value is about its field; one in the syntax about the file
+                let about_value = ["found ", "must be", "unknown key", "the key "]
+                    .iter()
+                    .any(|p| msg.starts_with(p));
+                match field_at(text, sp.start).filter(|_| about_value) {
+                    Some(field) => {
+                        ProblemError::field(&field, format!("{msg} (line {l}, column {c})"))
+                    }
+                    None => ProblemError::new(format!(
+                        "the problem file is not valid at line {l}, column {c}: {msg}"
+                    )),
+                }
+            }
+            None => ProblemError::new(format!("the problem file is not valid: {msg}")),
+        }
     })?;
     let ctx = Ctx;
     let n_sys = [
@@ -112,11 +245,26 @@ fn load_chain(ctx: &Ctx, c: &RawChain) -> Result<System, ProblemError> {
         Some(e) => ctx.complex("chain.alpha", e)?,
         None => Complex64::new(0.0, 0.0),
     };
-    let period = c.period.unwrap_or(1);
-    if period < 1 {
+    let period = match &c.period {
+        None => 1,
+        Some(toml::Value::Integer(p)) if *p >= 1 => *p,
+        Some(v) => {
+            return Err(ctx.err(
+                "chain.period",
+                format!("must be a positive odd integer, found {v}"),
+            ))
+        }
+    };
+    let d_max = crate::limits::MAX_SYSTEM_DIM;
+    if (period as u128) * (d as u128) > d_max as u128 {
         return Err(ctx.err(
             "chain.period",
-            format!("must be a positive odd integer, found {period}"),
+            format!(
+                "a period-{period} chain of {d}×{d} matrices is a block chain of dimension \
+                 {}, above the limit {d_max} (the cost of a step grows as the cube of the \
+                 dimension)",
+                (period as u128) * (d as u128)
+            ),
         ));
     }
     let n = period as usize;
@@ -150,6 +298,16 @@ fn load_top(ctx: &Ctx, t: &RawTop) -> Result<System, ProblemError> {
         return Err(ctx.err("top.J", "J must list the d diagonal entries of J, d ≥ 1"));
     }
     let d = j.len();
+    let d_max = crate::limits::MAX_SYSTEM_DIM;
+    if d > d_max {
+        return Err(ctx.err(
+            "top.J",
+            format!(
+                "the top has dimension d = {d}, above the limit {d_max} (a step costs d³ and \
+                 the invariants tr Pᵏ, k ≤ d, d⁴ operations and overflow near d = 200)"
+            ),
+        ));
+    }
     let with_frame = t.frame || t.g.is_some();
     let top = Top::new(j, with_frame).map_err(|e| ctx.err("top.J", e))?;
     let omega = ctx.rmatrix("top.Omega", &t.omega, d)?;
@@ -164,6 +322,7 @@ fn load_top(ctx: &Ctx, t: &RawTop) -> Result<System, ProblemError> {
         let field = match e {
             crate::top::TopError::NotSkew { .. } => "top.Omega",
             crate::top::TopError::NotSymmetric { .. } => "top.P",
+            crate::top::TopError::NotRotation { .. } => "top.g",
             _ => "top",
         };
         ctx.err(field, e)

@@ -33,6 +33,19 @@ use crate::system::PotentialSpec;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+/// A parameter for a description: as written for ordinary sizes, in scientific notation
+/// for tiny or huge ones (no runs of zeros).
+fn param(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e9).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// The largest magnitude of a parameter of the exotic oscillator (and 1/it the smallest α).
+const OSCILLATOR_RANGE: f64 = 1e50;
+
 fn number(key: &str, v: &toml::Value) -> Result<f64, ProblemError> {
     let x = match v {
         toml::Value::Integer(i) => *i as f64,
@@ -112,8 +125,10 @@ fn expression_rows(t: &toml::Table, key: &str) -> Result<Option<Vec<Vec<String>>
                 .enumerate()
                 .map(|(j, e)| match e {
                     toml::Value::String(s) => Ok(s.clone()),
-                    toml::Value::Integer(v) => Ok(v.to_string()),
-                    toml::Value::Float(v) => Ok(format!("{v:e}")),
+                    // numbers as the decimals the expression parser reads (the shortest
+                    // that read back as the same double), in parentheses for a sign
+                    toml::Value::Integer(v) => Ok(format!("({v})")),
+                    toml::Value::Float(v) if v.is_finite() => Ok(format!("({v})")),
                     _ => Err(ProblemError::field(
                         &format!("potential.{key}[{}][{}]", i + 1, j + 1),
                         "must be an expression string or a number",
@@ -164,7 +179,10 @@ fn load_table(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
         .map_err(|e| {
             ProblemError::field(
                 "potential.table.U",
-                format!("must be a list of matrices: {e}"),
+                format!(
+                    "must be a list of matrices (arrays of rows): {}",
+                    super::load::plain_message(e.message())
+                ),
             )
         })?;
     let mut samples = Vec::with_capacity(raw.len());
@@ -179,9 +197,10 @@ fn load_table(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
         .map_err(|e| ProblemError::field("potential.table", e))?;
     Ok(PotentialSpec {
         description: format!(
-            "tabulated potential, {n} samples, step {step}{}",
+            "tabulated potential, {n} samples, step {}{}",
+            param(step),
             if periodic {
-                format!(", period {}", step * n as f64)
+                format!(", period {}", param(step * n as f64))
             } else {
                 String::new()
             }
@@ -215,7 +234,7 @@ pub fn load(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
                 let a = p["A"];
                 Ok(PotentialSpec {
                     potential: Arc::new(PseudoMathieu { a }),
-                    description: format!("pseudo-Mathieu potential (A), A = {a}"),
+                    description: format!("pseudo-Mathieu potential (A), A = {}", param(a)),
                     oscillator: None,
                 })
             }
@@ -233,7 +252,38 @@ pub fn load(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
                 if alpha <= 0.0 {
                     return Err(ProblemError::field("potential.alpha", "must be positive"));
                 }
+                // the levels 2nα and the matrices of the rotated frame hold squares and
+                // products of the parameters: beyond 1e50 (or an α below 1e-50) they leave
+                // the range of double precision
+                for (key, v) in [("alpha", alpha), ("k", k), ("gamma", gamma)] {
+                    let tiny = key == "alpha" && v < OSCILLATOR_RANGE.recip();
+                    if v.abs() > OSCILLATOR_RANGE || tiny {
+                        return Err(ProblemError::field(
+                            &format!("potential.{key}"),
+                            format!(
+                                "{key} = {v:e} is outside the range the oscillator is computed \
+                                 in (|{key}| ≤ {OSCILLATOR_RANGE:e}{}): its matrices hold \
+                                 squares and products of the parameters",
+                                if key == "alpha" {
+                                    ", alpha ≥ 1e-50"
+                                } else {
+                                    ""
+                                }
+                            ),
+                        ));
+                    }
+                }
                 let omega0 = (gamma / alpha).atan();
+                if omega0.abs() >= std::f64::consts::FRAC_PI_2 {
+                    return Err(ProblemError::field(
+                        "potential.gamma",
+                        format!(
+                            "gamma/alpha = {:e} is too large: the rotation angle atan(gamma/alpha) \
+                             of (pot2) rounds to π/2, where the oscillator is not confining",
+                            gamma / alpha
+                        ),
+                    ));
+                }
                 let osc = ExoticOscillator {
                     alpha,
                     k,
@@ -243,8 +293,12 @@ pub fn load(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
                 Ok(PotentialSpec {
                     potential: Arc::new(osc),
                     description: format!(
-                        "exotic oscillator (pot2), alpha = {alpha}, k = {k}, gamma = {gamma}, \
-                         omega1 - omega0 = {phase}"
+                        "exotic oscillator (pot2), alpha = {}, k = {}, gamma = {}, \
+                         omega1 - omega0 = {}",
+                        param(alpha),
+                        param(k),
+                        param(gamma),
+                        param(phase)
                     ),
                     oscillator: Some(osc),
                 })
@@ -270,6 +324,20 @@ pub fn load(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
         if k == "U" || k == "U_imag" || k == "period" {
             continue;
         }
+        if super::expr::RESERVED_NAMES.contains(&k.as_str()) {
+            return Err(ProblemError::field(
+                &format!("potential.{k}"),
+                format!(
+                    "`{k}` cannot be a parameter: it is {} of the expressions; give the \
+                     parameter another name",
+                    match k.as_str() {
+                        "x" => "the variable",
+                        "pi" | "PI" | "π" | "e" | "E" => "a constant",
+                        _ => "a function",
+                    }
+                ),
+            ));
+        }
         params.insert(
             k.clone(),
             number(k, v).map_err(|_| {
@@ -281,6 +349,7 @@ pub fn load(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
             })?,
         );
     }
+    let mut period_used = std::collections::BTreeSet::new();
     let period = match t.get("period") {
         None => None,
         Some(toml::Value::String(s)) => {
@@ -290,6 +359,15 @@ pub fn load(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
                     ..e
                 }
             })?;
+            if e.uses_x() {
+                return Err(ProblemError::field(
+                    "potential.period",
+                    format!(
+                        "\"{s}\" depends on x; the period is a constant (e.g. \"pi\", \"2*pi/k\")"
+                    ),
+                ));
+            }
+            period_used.extend(e.parameters_used().iter().cloned());
             Some(e.eval(0.0)[(0, 0)].re)
         }
         Some(v) => Some(number("period", v)?),
@@ -302,16 +380,47 @@ pub fn load(t: &toml::Table) -> Result<PotentialSpec, ProblemError> {
             ));
         }
     }
+    if let Some(p) = period {
+        crate::spectral::potential::check_period_range(p)
+            .map_err(|e| ProblemError::field("potential.period", e))?;
+    }
     let pot = ExprPotential::parse(&rows, rows_imag.as_deref(), &params, period)?;
+    // a parameter no expression uses is a misspelt key (`peroid = 3`) or a forgotten term
+    if let Some(k) = params
+        .keys()
+        .find(|k| !pot.parameters_used().contains(*k) && !period_used.contains(*k))
+    {
+        return Err(ProblemError::field(
+            &format!("potential.{k}"),
+            format!(
+                "the parameter `{k}` is not used by any expression of U{} or the period; \
+                 remove it or check its spelling (the keys of [potential] are U, U_imag, \
+                 period and the parameters)",
+                if rows_imag.is_some() { ", U_imag" } else { "" }
+            ),
+        ));
+    }
+    let d = pot.dim();
+    let d_max = crate::limits::MAX_POTENTIAL_DIM;
+    if d > d_max {
+        return Err(ProblemError::field(
+            "potential.U",
+            format!(
+                "{}",
+                crate::spectral::potential::DimensionError { d, limit: d_max }
+            ),
+        ));
+    }
     // a period that does not fit the potential describes an operator that does not exist
     crate::spectral::potential::check_period(&pot)
         .map_err(|e| ProblemError::field("potential.period", e))?;
-    let d = pot.dim();
     let kind = if pot.is_real() { "" } else { "complex " };
     Ok(PotentialSpec {
         description: format!(
             "user-written {kind}{d}×{d} potential{}",
-            period.map(|p| format!(", period {p}")).unwrap_or_default()
+            period
+                .map(|p| format!(", period {}", param(p)))
+                .unwrap_or_default()
         ),
         potential: Arc::new(pot),
         oscillator: None,

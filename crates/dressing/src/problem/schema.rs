@@ -8,8 +8,7 @@ use num_complex::Complex64;
 use serde::Deserialize;
 
 /// A matrix entry as written: a TOML number or a complex-number string.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone)]
 pub enum Entry {
     /// A TOML integer.
     Int(i64),
@@ -19,17 +18,74 @@ pub enum Entry {
     Text(String),
 }
 
+/// What an entry of a matrix or a vector must be, in the words of the error messages.
+const ENTRY_EXPECTED: &str =
+    "a number or a complex number written as a string such as \"1.5-0.2i\"";
+
+impl<'de> Deserialize<'de> for Entry {
+    fn deserialize<D: serde::Deserializer<'de>>(de: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Entry;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(ENTRY_EXPECTED)
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Entry, E> {
+                Ok(Entry::Int(v))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Entry, E> {
+                Ok(i64::try_from(v).map_or(Entry::Float(v as f64), Entry::Int))
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Entry, E> {
+                Ok(Entry::Float(v))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Entry, E> {
+                Ok(Entry::Text(v.to_string()))
+            }
+        }
+        de.deserialize_any(V)
+    }
+}
+
 /// A matrix as arrays of rows.
 pub type RawMatrix = Vec<Vec<Entry>>;
 
 /// F and B of a chain: one matrix, or a list of N matrices for the period-N chain.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone)]
 pub enum RawMatrices {
     /// A single matrix (period one).
     One(RawMatrix),
     /// N matrices (period N).
     Many(Vec<RawMatrix>),
+}
+
+impl<'de> Deserialize<'de> for RawMatrices {
+    /// A matrix (an array of rows) or a list of matrices, told apart by the depth of the
+    /// first entry; anything else is refused with what is expected.
+    fn deserialize<D: serde::Deserializer<'de>>(de: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let v = toml::Value::deserialize(de)?;
+        let expected = "must be a matrix (an array of rows of numbers, e.g. [[1, 0], [0, 1]]) \
+                        or, for a period N > 1, a list of N such matrices";
+        let depth = {
+            let mut d = 0;
+            let mut cur = &v;
+            while let Some(first) = cur.as_array().and_then(|a| a.first()) {
+                d += 1;
+                cur = first;
+            }
+            if cur.is_array() {
+                d += 1;
+            }
+            d
+        };
+        let bad = || D::Error::custom(expected);
+        match depth {
+            2 => v.try_into().map(RawMatrices::One).map_err(|_| bad()),
+            3 => v.try_into().map(RawMatrices::Many).map_err(|_| bad()),
+            _ => Err(bad()),
+        }
+    }
 }
 
 /// The `[chain]` table: (fbtop), or (fbx) with (perN) when `period` > 1.
@@ -48,9 +104,10 @@ pub struct RawChain {
     /// Initial B (or N of them).
     #[serde(rename = "B")]
     pub b: RawMatrices,
-    /// Period N of (perN); default 1.
+    /// Period N of (perN); default 1 (read as any TOML value, so that a wrong one is
+    /// reported with what is expected).
     #[serde(default)]
-    pub period: Option<i64>,
+    pub period: Option<toml::Value>,
 }
 
 /// The `[top]` table: (Bog2).
@@ -123,8 +180,25 @@ pub struct RawProblem {
 }
 
 /// Parse a complex number written as text: "1.5-0.2i", "-2i", "i", "3", "1e-3+4e2i".
+///
+/// Spaces are allowed at the ends and around the sign between the real and imaginary
+/// parts ("2 + 3i"), nowhere else: "1 2" is not the number 12.
 pub fn parse_complex(s: &str) -> Option<Complex64> {
-    let t: String = s.chars().filter(|c| !c.is_whitespace()).collect();
+    let chars: Vec<char> = s.trim().chars().collect();
+    let mut t = String::with_capacity(chars.len());
+    for (k, &c) in chars.iter().enumerate() {
+        if c.is_whitespace() {
+            // the characters on either side of this run of spaces (the ends are trimmed)
+            let before = chars[..k].iter().rev().find(|c| !c.is_whitespace());
+            let after = chars[k..].iter().find(|c| !c.is_whitespace());
+            let at_sign = |c: Option<&char>| matches!(c, Some('+' | '-'));
+            if !(at_sign(before) || at_sign(after)) {
+                return None;
+            }
+            continue;
+        }
+        t.push(c);
+    }
     if t.is_empty() {
         return None;
     }
@@ -226,6 +300,15 @@ impl Ctx {
         if n == 0 {
             return Err(self.err(field, "the matrix is empty; write it as an array of rows"));
         }
+        let d_max = crate::limits::MAX_SYSTEM_DIM;
+        if n > d_max {
+            return Err(self.err(
+                field,
+                format!(
+                    "the matrix has {n} rows; matrices of a problem are at most {d_max}×{d_max}"
+                ),
+            ));
+        }
         for (i, r) in rows.iter().enumerate() {
             if r.len() != n {
                 return Err(self.err(
@@ -296,5 +379,10 @@ mod tests {
         assert_eq!(parse_complex("abc"), None);
         assert_eq!(parse_complex("1+2"), None);
         assert_eq!(parse_complex(""), None);
+        // spaces inside a number are a mistake, not a separator to drop
+        assert_eq!(parse_complex("1 2"), None);
+        assert_eq!(parse_complex("1.5 e3"), None);
+        assert_eq!(parse_complex("2 3i"), None);
+        assert_eq!(parse_complex(" - 2 "), c(-2.0, 0.0));
     }
 }

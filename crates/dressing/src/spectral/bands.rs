@@ -172,6 +172,9 @@ impl Default for BandOptions {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum BandError {
+    /// The potential is larger than [`crate::limits::MAX_POTENTIAL_DIM`].
+    #[error(transparent)]
+    Dimension(#[from] crate::spectral::potential::DimensionError),
     /// The window is empty or not finite.
     #[error("the window [{0:?}, {1:?}] is not valid: it needs finite λmin < λmax")]
     Window(f64, f64),
@@ -248,6 +251,7 @@ pub fn band_structure(
     if hi - lo < 1e-9 * lo.abs().max(hi.abs()).max(1.0) {
         return Err(BandError::WindowTooNarrow(lo, hi));
     }
+    crate::spectral::potential::check_dimension(u)?;
     if !(u.is_real() && u.is_symmetric()) {
         return Err(BandError::NotSelfAdjoint);
     }

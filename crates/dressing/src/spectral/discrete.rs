@@ -60,6 +60,20 @@ pub const ROUNDING_FLOOR_FACTOR: f64 = 8.0;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum DiscreteError {
+    /// The potential is larger than [`crate::limits::MAX_POTENTIAL_DIM`].
+    #[error(transparent)]
+    Dimension(#[from] crate::spectral::potential::DimensionError),
+    /// A level came out non-finite (an overflow of the matrices for extreme parameters).
+    #[error(
+        "level {level} came out as {value} (the Galerkin matrices overflow for these \
+         parameters); rescale the potential"
+    )]
+    NonFiniteLevel {
+        /// Index (0-based) of the level.
+        level: usize,
+        /// The value computed.
+        value: f64,
+    },
     /// A parameter is out of its domain (non-finite, zero where it must not be, ...).
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {
@@ -119,8 +133,8 @@ pub enum DiscreteError {
     },
     /// The requested accuracy was not reached with the largest allowed basis.
     #[error(
-        "level {level} (λ ≈ {lambda}) has estimated error {error}, above the tolerance {tol}, \
-         with {n_basis} basis functions per component (the maximum allowed)"
+        "level {level} (λ ≈ {lambda:.12e}) has estimated error {error:.3e}, above the tolerance \
+         {tol:.3e}, with {n_basis} basis functions per component (the maximum allowed)"
     )]
     NotConverged {
         /// Index (0-based) of the first unconverged level.
@@ -258,6 +272,7 @@ pub fn galerkin_levels(
             reason: "the potential must have dimension d ≥ 1",
         });
     }
+    crate::spectral::potential::check_dimension(u)?;
     if !u.is_real() || !u.is_symmetric() {
         return Err(DiscreteError::NotRealSymmetric { x: f64::NAN });
     }
@@ -866,16 +881,32 @@ pub fn levels(
     spec: &crate::system::PotentialSpec,
     count: usize,
 ) -> Result<(Vec<Level>, &'static str), DiscreteError> {
-    match &spec.oscillator {
-        Some(osc) => Ok((
+    let (levels, method) = match &spec.oscillator {
+        Some(osc) => (
             oscillator_levels(osc, count)?,
             "Hermite–Galerkin in the rotated frame (exact banded matrix)",
-        )),
-        None => Ok((
+        ),
+        None => (
             galerkin_levels(spec.potential.as_ref(), count, &GalerkinOptions::default())?,
             "Hermite–Galerkin with Gauss–Hermite quadrature",
-        )),
+        ),
+    };
+    // a level or its error bound that overflowed is no answer
+    if let Some((level, l)) = levels
+        .iter()
+        .enumerate()
+        .find(|(_, l)| !(l.lambda.is_finite() && l.error.is_finite()))
+    {
+        return Err(DiscreteError::NonFiniteLevel {
+            level,
+            value: if l.lambda.is_finite() {
+                l.error
+            } else {
+                l.lambda
+            },
+        });
     }
+    Ok((levels, method))
 }
 
 #[cfg(test)]

@@ -32,8 +32,9 @@ pub enum FloquetError {
     /// The potential has no period.
     #[error("the potential is not periodic: Floquet theory needs a period T (give `period`)")]
     NotPeriodic,
-    /// The period is not a positive finite number.
-    #[error("the period T = {0} must be a positive finite number")]
+    /// The period is not a finite number in [`crate::limits::MIN_PERIOD`],
+    /// [`crate::limits::MAX_PERIOD`].
+    #[error("{}", crate::spectral::potential::PeriodRangeError(*.0))]
     BadPeriod(f64),
     /// The potential gave a non-finite value.
     #[error("the potential is not finite at x = {0}")]
@@ -245,7 +246,7 @@ impl Monodromy {
         n_steps: usize,
     ) -> Result<Self, FloquetError> {
         let period = u.period().ok_or(FloquetError::NotPeriodic)?;
-        if !(period.is_finite() && period > 0.0) {
+        if !crate::spectral::potential::period_in_range(period) {
             return Err(FloquetError::BadPeriod(period));
         }
         let n_steps = n_steps.max(1);

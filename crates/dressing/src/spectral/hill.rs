@@ -59,8 +59,9 @@ pub enum HillError {
     /// The potential has no period.
     #[error("the potential is not periodic: Hill's method needs a period T (give `period`)")]
     NotPeriodic,
-    /// The period is not a positive finite number.
-    #[error("the period T = {0} must be a positive finite number")]
+    /// The period is not a finite number in [`crate::limits::MIN_PERIOD`],
+    /// [`crate::limits::MAX_PERIOD`].
+    #[error("{}", crate::spectral::potential::PeriodRangeError(*.0))]
     BadPeriod(f64),
     /// The potential gave a non-finite value.
     #[error("the potential is not finite at x = {0}")]
@@ -142,7 +143,7 @@ impl FourierSeries {
     /// The Fourier series of `u` (see the type's documentation).
     pub fn new(u: &dyn Potential) -> Result<Self, HillError> {
         let period = u.period().ok_or(HillError::NotPeriodic)?;
-        if !(period.is_finite() && period > 0.0) {
+        if !crate::spectral::potential::period_in_range(period) {
             return Err(HillError::BadPeriod(period));
         }
         let mut m = 64;
@@ -304,20 +305,39 @@ pub struct BlochEigen {
 
 /// The modes of a basis for eigenvalues in [lo, hi]: those whose kinetic energy k_m(θ)² for
 /// some θ ∈ [0, π] lies in `[lo − Δ, hi + Δ]`, `Δ = 2 max‖U‖ + 1`, widened by `w` modes on each
-/// side of each cluster; all |m| ≤ N when the clusters meet at m = 0.
-fn window_modes(period: f64, unorm: f64, lo: f64, hi: f64, w: usize) -> Vec<i64> {
+/// side of each cluster; all |m| ≤ N when the clusters meet at m = 0. More than `max_modes`
+/// modes (counted before any is listed: a potential of size 1e19 would ask for billions) is
+/// `Err` with the count.
+fn window_modes(
+    period: f64,
+    unorm: f64,
+    lo: f64,
+    hi: f64,
+    w: usize,
+    max_modes: usize,
+) -> Result<Vec<i64>, f64> {
     let delta = 2.0 * unorm + 1.0;
     let k_top = (hi + delta).max(0.0).sqrt();
     let k_bot = (lo - delta).max(0.0).sqrt();
     // k_m(θ) = (2πm + θ)/T covers [2πm/T, (2πm + π)/T] for m ≥ 0 and the mirror for m < 0
-    let top = (k_top * period / (2.0 * PI)).floor() as i64 + w as i64;
-    let bot = ((k_bot * period - PI) / (2.0 * PI)).ceil() as i64 - w as i64;
+    let top = (k_top * period / (2.0 * PI)).floor() + w as f64;
+    let bot = ((k_bot * period - PI) / (2.0 * PI)).ceil() - w as f64;
+    let count = if bot <= 1.0 {
+        2.0 * top + 1.0
+    } else {
+        2.0 * (top - bot + 1.0)
+    };
+    // (a NaN count, from a NaN norm, is refused too)
+    if count.is_nan() || count > max_modes as f64 {
+        return Err(count);
+    }
+    let (top, bot) = (top as i64, bot as i64);
     if bot <= 1 {
-        return (-top..=top).collect();
+        return Ok((-top..=top).collect());
     }
     let mut m: Vec<i64> = (-top..=-bot).collect();
     m.extend(bot..=top);
-    m
+    Ok(m)
 }
 
 /// Refuse, before any sampling, a window whose Hill matrices would exceed `max_rows` (an
@@ -376,7 +396,7 @@ impl HillOperator {
             return Err(HillError::NotSelfAdjoint);
         }
         let period = u.period().ok_or(HillError::NotPeriodic)?;
-        if !(period.is_finite() && period > 0.0) {
+        if !crate::spectral::potential::period_in_range(period) {
             return Err(HillError::BadPeriod(period));
         }
         check_rows(period, u.dim(), lo, hi, MAX_MATRIX)?;
@@ -399,7 +419,14 @@ impl HillOperator {
         let spacing = 2.0 * PI / period * (2.0 * hi.max(0.0).sqrt() + 2.0 * PI / period);
         let (clo, chi) = (lo - 0.1 * spacing, hi + 0.1 * spacing);
         let build = |w: usize| -> Result<HillOperator, HillError> {
-            let modes = window_modes(period, unorm, clo, chi, w);
+            let modes =
+                window_modes(period, unorm, clo, chi, w, max_rows / d.max(1)).map_err(|count| {
+                    HillError::TooLarge {
+                        lambda_max: hi,
+                        size: (count * d as f64).min(usize::MAX as f64) as usize,
+                        limit: max_rows,
+                    }
+                })?;
             let size = modes.len() * d;
             if size > max_rows {
                 return Err(HillError::TooLarge {

@@ -150,7 +150,7 @@ pub fn floquet_at(
     opts: &PointOptions,
 ) -> Result<PointsReport, FloquetError> {
     let period = u.period().ok_or(FloquetError::NotPeriodic)?;
-    if !(period.is_finite() && period > 0.0) {
+    if !crate::spectral::potential::period_in_range(period) {
         return Err(FloquetError::BadPeriod(period));
     }
     if let Some(&bad) = lambdas.iter().find(|l| !l.is_finite()) {

@@ -32,7 +32,7 @@ pub trait Potential: Send + Sync {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
     "the potential is not periodic with period T = {period}: entry U[{row}][{col}] changes by \
-     {mismatch:.3e} between x = {x} and x + T (its entries are up to {scale:.3e} in size); \
+     {mismatch:.3e} between x = {x:.6e} and x + T (its entries are up to {scale:.3e} in size); \
      give the period of the potential"
 )]
 pub struct PeriodError {
@@ -48,6 +48,57 @@ pub struct PeriodError {
     pub mismatch: f64,
     /// The largest |U_ij| on the samples.
     pub scale: f64,
+}
+
+/// Whether a period is one the spectral methods take: finite, between
+/// [`crate::limits::MIN_PERIOD`] and [`crate::limits::MAX_PERIOD`].
+pub fn period_in_range(t: f64) -> bool {
+    (crate::limits::MIN_PERIOD..=crate::limits::MAX_PERIOD).contains(&t)
+}
+
+/// A period outside the range of [`period_in_range`].
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error(
+    "the period {0:e} is outside the range {min:e} to {max:e} that the spectral methods take \
+     (a shorter period makes the multipliers of bands and gaps agree to within rounding, a \
+     longer one needs Hill matrices too large for any window); rescale x",
+    min = crate::limits::MIN_PERIOD,
+    max = crate::limits::MAX_PERIOD
+)]
+pub struct PeriodRangeError(pub f64);
+
+/// Check a period against [`period_in_range`].
+pub fn check_period_range(t: f64) -> Result<(), PeriodRangeError> {
+    if period_in_range(t) {
+        Ok(())
+    } else {
+        Err(PeriodRangeError(t))
+    }
+}
+
+/// A potential too large for the band structure or the discrete levels.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error(
+    "the potential is {d}×{d}, above the limit {limit}×{limit} of the band structure and the \
+     discrete levels (their matrices have d times the rows of a scalar problem and the \
+     certified sweep needs hundreds of their eigen-decompositions: about 3 s at d = 8, 20 s \
+     at d = 12)"
+)]
+pub struct DimensionError {
+    /// The dimension of the potential.
+    pub d: usize,
+    /// The limit [`crate::limits::MAX_POTENTIAL_DIM`].
+    pub limit: usize,
+}
+
+/// Check the dimension of a potential against [`crate::limits::MAX_POTENTIAL_DIM`].
+pub fn check_dimension(u: &dyn Potential) -> Result<(), DimensionError> {
+    let (d, limit) = (u.dim(), crate::limits::MAX_POTENTIAL_DIM);
+    if d > limit {
+        Err(DimensionError { d, limit })
+    } else {
+        Ok(())
+    }
 }
 
 /// Check that a potential repeats with its declared period: U is evaluated at 16 points x
@@ -249,7 +300,7 @@ pub enum TableError {
     #[error("a table needs at least 8 samples, found {0}")]
     TooShort(usize),
     /// The step is not positive or not finite.
-    #[error("the step {0} must be a positive finite number")]
+    #[error("the step {0:e} must be a positive finite number")]
     Step(f64),
     /// Samples of different sizes.
     #[error("sample {0} has size {1}×{2}, but the first is {3}×{3}")]
@@ -257,9 +308,12 @@ pub enum TableError {
     /// A non-finite sample.
     #[error("sample {0} has an entry that is not finite")]
     NonFinite(usize),
+    /// The period n·step of a periodic table is outside [`period_in_range`].
+    #[error(transparent)]
+    Period(#[from] PeriodRangeError),
     /// A periodic table whose end does not join its start smoothly.
     #[error(
-        "the table does not close up over its period {period}: extrapolated across the end, \
+        "the table does not close up over its period {period:e}: extrapolated across the end, \
          entry U[{row}][{col}] misses the first sample by {mismatch:.3e}, while the same \
          extrapolation inside the table is good to {interior:.3e}; a periodic table holds \
          exactly one period (the sample at x_start + period is not repeated)"
@@ -307,6 +361,7 @@ impl Tabulated {
             .all(|m| (m - m.transpose()).norm() <= 1e-14 * m.norm());
         let period = periodic.then_some(step * samples.len() as f64);
         if let Some(p) = period {
+            check_period_range(p)?;
             check_closing(&samples, p)?;
         }
         Ok(Tabulated {

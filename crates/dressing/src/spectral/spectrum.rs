@@ -200,6 +200,13 @@ pub fn spectrum(
         return Err(SpectrumError::PeriodicChain);
     }
     let top = top_of(system);
+    // the band structure (either route) of a potential larger than the limit
+    let (d, limit) = (system.dim(), crate::limits::MAX_POTENTIAL_DIM);
+    if d > limit && (window.is_some() || top.as_ref().is_some_and(|(t, _)| t.dim() >= 3)) {
+        return Err(SpectrumError::Bands(BandError::Dimension(
+            crate::spectral::potential::DimensionError { d, limit },
+        )));
+    }
     let wants_algebraic = opts.route == Some(Route::Algebraic) || opts.check;
     if wants_algebraic && top.is_none() {
         return Err(SpectrumError::NeedsTop);

@@ -95,7 +95,7 @@ impl WindowMonodromy {
     /// potential, an empty or non-finite window, non-finite samples, no convergence.
     pub fn new(u: &dyn Potential, lo: f64, hi: f64) -> Result<Self, FloquetError> {
         let period = u.period().ok_or(FloquetError::NotPeriodic)?;
-        if !(period.is_finite() && period > 0.0) {
+        if !crate::spectral::potential::period_in_range(period) {
             return Err(FloquetError::BadPeriod(period));
         }
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
