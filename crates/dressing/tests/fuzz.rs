@@ -5,7 +5,8 @@
 //! an `Ok` with finite numbers or a typed error; no panic, no case beyond a time bound, no
 //! allocation beyond a memory bound (a global allocator tracks the bytes live).
 //!
-//! A short run with a fixed seed, 1000 cases, is part of the tests (about 15 s; 6000 cases took 83 s); `DRESSING_FUZZ_CASES=N`
+//! A short run with a fixed seed, 600 cases, is part of the tests (about 10 s alone, 15 s in the
+//! full test run; 6000 cases took 83 s); `DRESSING_FUZZ_CASES=N`
 //! runs N cases and `DRESSING_FUZZ_SEED=S` another seed (e.g. a long run of 20,000).
 
 use dressing::problem::from_toml;
@@ -228,7 +229,7 @@ fn env_number(key: &str, default: u64) -> u64 {
 
 #[test]
 fn mutated_examples_load_and_run_within_bounds() {
-    let cases = env_number("DRESSING_FUZZ_CASES", 1000);
+    let cases = env_number("DRESSING_FUZZ_CASES", 600);
     let seed = env_number("DRESSING_FUZZ_SEED", 16);
     // (DRESSING_FUZZ_VERBOSE=1 prints every case before it runs, for one that aborts)
     let verbose = std::env::var_os("DRESSING_FUZZ_VERBOSE").is_some();

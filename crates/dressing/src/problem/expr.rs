@@ -199,7 +199,7 @@ impl ExprPotential {
         Ok(pot)
     }
 
-    /// The parameters of [potential] that the expressions use.
+    /// The parameters of `[potential]` that the expressions use.
     pub fn parameters_used(&self) -> &std::collections::BTreeSet<String> {
         &self.used
     }
