@@ -52,7 +52,7 @@ fn top_text(d: usize, p_scale: f64) -> String {
     format!("[top]\nJ = {j:?}\nOmega = {om:?}\nP = {p:?}\n")
 }
 
-// --- 1. sizes computed from user numbers -------------------------------------------------
+// --- sizes computed from user numbers -------------------------------------------------
 
 /// A potential with a period far below the range of the spectral methods.
 struct TinyPeriod;
@@ -103,7 +103,7 @@ fn tiny_periods_are_refused_before_any_allocation() {
     assert!(pts.is_err());
 }
 
-// --- 2, 3. runs with a bound on steps and memory ---------------------------------------
+// --- runs with a bound on steps and memory ---------------------------------------
 
 #[test]
 fn stiff_continuation_past_poles_stops_within_its_budget() {
@@ -214,7 +214,7 @@ fn default_step_limit_is_a_few_seconds_at_every_dimension() {
     assert_eq!(default_max_steps(32), 10_000);
 }
 
-// --- 4. sizes --------------------------------------------------------------------------
+// --- sizes --------------------------------------------------------------------------
 
 #[test]
 fn sizes_beyond_the_limits_are_refused_up_front() {
@@ -264,7 +264,7 @@ fn sizes_beyond_the_limits_are_refused_up_front() {
     assert!(e.message.contains("16 MiB"), "{e}");
 }
 
-// --- 7. no non-finite results ----------------------------------------------------------
+// --- no non-finite results ----------------------------------------------------------
 
 #[test]
 fn invariants_that_overflow_are_an_error_not_a_nan() {
@@ -289,7 +289,7 @@ fn invariants_that_overflow_are_an_error_not_a_nan() {
     assert!(run.trajectory.max_rel_drift().is_finite());
 }
 
-// --- 8, 9, 10. nothing silently wrong ---------------------------------------------------
+// --- nothing silently wrong ---------------------------------------------------
 
 #[test]
 fn a_space_inside_a_number_is_refused() {
@@ -360,7 +360,7 @@ fn what_cannot_be_honoured_is_refused() {
     from_toml("[potential]\nU = [[\"cos(k*x)\"]]\nperiod = \"2*pi/k\"\nk = 2\n").unwrap();
 }
 
-// --- 11. multiplicities -----------------------------------------------------------------
+// --- multiplicities -----------------------------------------------------------------
 
 fn bands_of(text: &str, lo: f64, hi: f64) -> dressing::BandStructure {
     let p = from_toml(text).unwrap();
@@ -423,7 +423,7 @@ fn free_and_pseudo_mathieu_multiplicities_from_the_closed_forms() {
     assert!(dressing::spectrum(&p.system, None, Some(&[1e9]), &Default::default()).is_err());
 }
 
-// --- 12. messages in the user's words ---------------------------------------------------
+// --- messages in the user's words ---------------------------------------------------
 
 #[test]
 fn messages_name_what_was_written_not_the_code() {
