@@ -87,6 +87,7 @@ pub mod exact;
 pub mod lagrangian;
 pub mod lattice;
 pub mod lax;
+pub mod limits;
 pub mod linalg;
 pub mod ode;
 pub mod painleve;

@@ -350,6 +350,7 @@ pub fn top_potential(
             atol: 1e-14,
         },
         output_step: span / samples.max(1) as f64,
+        max_steps: crate::limits::default_max_steps(top.dim()),
     };
     let traj = crate::trajectory::run(&mut t, &y0, &spec)?;
     let sj: Vec<f64> = top.j().iter().map(|v| v.sqrt()).collect();

@@ -40,7 +40,7 @@ fn the_frame_lagrangian_is_stationary_along_tops() {
         let y0 = top.pack(&s0);
         let dense = dense_run(&mut top, &y0, 2.0);
         let path = Path::from_dense(&dense, 0.0, 2.0, 20, 8, |y| {
-            let s = top.unpack(y);
+            let s = top.try_unpack(y).unwrap();
             (to_c(&s.omega), to_c(&s.p))
         })
         .unwrap();

@@ -24,7 +24,7 @@ fn end<S: OdeSystem>(sys: &mut S, y0: &[f64], x1: f64) -> Vec<f64> {
 
 fn chain_end(c: &CMat, alpha: Complex64, s0: &ChainState, x1: f64) -> ChainState {
     let mut ch = Chain::new(c.clone(), alpha).unwrap();
-    ChainState::unpack(2, &end(&mut ch, &s0.pack(), x1))
+    ChainState::try_unpack(2, &end(&mut ch, &s0.pack(), x1)).unwrap()
 }
 
 fn rel(a: &ChainState, b: &ChainState) -> f64 {
@@ -177,7 +177,7 @@ fn alpha_zero_solutions_are_elliptic() {
     for k in 1..=18 {
         let x = 0.1 * k as f64;
         dense.eval(x, &mut y).unwrap();
-        let (g2, _) = case.g2_and_derivative(&ChainState::unpack(2, &y)).unwrap();
+        let (g2, _) = case.g2_and_derivative(&ChainState::try_unpack(2, &y).unwrap()).unwrap();
         worst = worst.max((flow.eval(x) - g2.re).abs() / (1.0 + g2.norm()));
     }
     // DOP853 at rtol 1e-13 short of the pole: ~1e-12; measured 1.5e-13
@@ -197,7 +197,7 @@ fn alpha_zero_solutions_are_elliptic() {
     for k in 1..=16 {
         let x = 0.1 * k as f64;
         dense.eval(x, &mut y).unwrap();
-        let (b3, _) = case.b3_and_derivative(&ChainState::unpack(2, &y)).unwrap();
+        let (b3, _) = case.b3_and_derivative(&ChainState::try_unpack(2, &y).unwrap()).unwrap();
         worst = worst.max((flow.eval(x) - b3.re).abs() / (1.0 + b3.norm()));
     }
     assert!(worst < 1e-10, "case (b): {worst:e}");
