@@ -177,7 +177,9 @@ fn alpha_zero_solutions_are_elliptic() {
     for k in 1..=18 {
         let x = 0.1 * k as f64;
         dense.eval(x, &mut y).unwrap();
-        let (g2, _) = case.g2_and_derivative(&ChainState::try_unpack(2, &y).unwrap()).unwrap();
+        let (g2, _) = case
+            .g2_and_derivative(&ChainState::try_unpack(2, &y).unwrap())
+            .unwrap();
         worst = worst.max((flow.eval(x) - g2.re).abs() / (1.0 + g2.norm()));
     }
     // DOP853 at rtol 1e-13 short of the pole: ~1e-12; measured 1.5e-13
@@ -197,7 +199,9 @@ fn alpha_zero_solutions_are_elliptic() {
     for k in 1..=16 {
         let x = 0.1 * k as f64;
         dense.eval(x, &mut y).unwrap();
-        let (b3, _) = case.b3_and_derivative(&ChainState::try_unpack(2, &y).unwrap()).unwrap();
+        let (b3, _) = case
+            .b3_and_derivative(&ChainState::try_unpack(2, &y).unwrap())
+            .unwrap();
         worst = worst.max((flow.eval(x) - b3.re).abs() / (1.0 + b3.norm()));
     }
     assert!(worst < 1e-10, "case (b): {worst:e}");

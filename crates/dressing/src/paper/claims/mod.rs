@@ -1173,6 +1173,42 @@ fn reduction_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
             tolerance: 1e-12,
         });
     }
+    // (redtop) for complex data: C = Cᵀ complex, F = −Fᵀ, B = Bᵀ, α = 0
+    let d = 4;
+    let i = Complex64::new(0.0, 1.0);
+    let r = fixed(d, 1.4) + fixed(d, 0.3) * (i * 0.5);
+    let c_sym = CMat::identity(d, d) * Complex64::new(1.5, 0.0)
+        + (&r + r.transpose()) * Complex64::new(0.1, 0.0);
+    let (a, b) = (
+        fixed(d, 2.1) + fixed(d, 0.2) * i,
+        fixed(d, 1.2) + fixed(d, 2.6) * i,
+    );
+    let s0 = ChainState {
+        f: (&a - a.transpose()) * Complex64::new(0.2, 0.0),
+        b: (&b + b.transpose()) * Complex64::new(0.2, 0.0),
+    };
+    Reduction::Top
+        .check_parameters(&c_sym, Complex64::new(0.0, 0.0))
+        .map_err(|e| lib_err("(redtop)", e))?;
+    let mut ch = Chain::new(c_sym, Complex64::new(0.0, 0.0)).map_err(|e| lib_err("chain", e))?;
+    let y1 = run_to(&mut ch, &s0.pack(), 1.0)?;
+    let s1 = ChainState::unpack(d, &y1);
+    let (defect, _) = Reduction::Top.state_defect(&s1);
+    out.push(Claim {
+        id: "reduction-redtop",
+        section: "chain",
+        label: "(redtop)",
+        statement: format!(
+            "The reduction (redtop) F = −Fᵀ, B = Bᵀ, C = Cᵀ of Theorem 2 holds for complex data \
+             too: the 4×4 chain with a complex symmetric C and α = 0 keeps it along DOP853 over \
+             x ∈ [0, 1] while F moves by {:.2} (largest defect, relative).",
+            (&s1.f - &s0.f).norm()
+        ),
+        expected: ClaimValue::Number(0.0),
+        computed: ClaimValue::Number(defect),
+        error: defect,
+        tolerance: 1e-12,
+    });
     // (vxx) → (FB) → (fbtop): two independent integrations agree
     let d = 3;
     let (cm, v0, dv0) = vxx_example();
