@@ -14,7 +14,7 @@
 //!
 //! [`ChainSchrodinger`] integrates `ψ'' = (U − λ)ψ` along the same chain, independently.
 
-use crate::chain::{pack_into, Chain, ChainState};
+use crate::chain::{pack_into, Chain, ChainError, ChainState};
 use crate::lax::{chain_potential, CVec, LaxMatrix};
 use crate::ode::OdeSystem;
 use num_complex::Complex64;
@@ -40,6 +40,18 @@ pub fn kernel_vector(l: &LaxMatrix, lambda: Complex64, mu: Complex64) -> (CVec, 
     let v_t = svd.v_t.expect("requested");
     let v = CVec::from_fn(d, |j, _| v_t[(k, j)].conj());
     (v, if smax > 0.0 { smin / smax } else { 0.0 })
+}
+
+/// `Ok` when a packed state has the length `expected`.
+pub(crate) fn check_len(expected: usize, y: &[f64]) -> Result<(), ChainError> {
+    if y.len() == expected {
+        Ok(())
+    } else {
+        Err(ChainError::PackedLength {
+            expected,
+            got: y.len(),
+        })
+    }
 }
 
 fn pack_vector(v: &CVec, out: &mut Vec<f64>) {
@@ -86,8 +98,15 @@ impl BakerAkhiezer {
         y
     }
 
-    /// The chain state and ψ of a packed state.
-    pub fn unpack(&self, y: &[f64]) -> (ChainState, CVec) {
+    /// The chain state and ψ of a packed state of length [`OdeSystem::dim`]
+    /// ([`ChainError::PackedLength`] otherwise).
+    pub fn try_unpack(&self, y: &[f64]) -> Result<(ChainState, CVec), ChainError> {
+        check_len(self.dim(), y)?;
+        Ok(self.unpack(y))
+    }
+
+    /// [`BakerAkhiezer::try_unpack`] for a state of the right length.
+    pub(crate) fn unpack(&self, y: &[f64]) -> (ChainState, CVec) {
         let d = self.size();
         let n = 4 * d * d;
         (ChainState::unpack(d, &y[..n]), unpack_vector(d, &y[n..]))
@@ -140,8 +159,15 @@ impl ChainSchrodinger {
         y
     }
 
-    /// The chain state, ψ and ψ' of a packed state.
-    pub fn unpack(&self, y: &[f64]) -> (ChainState, CVec, CVec) {
+    /// The chain state, ψ and ψ' of a packed state of length [`OdeSystem::dim`]
+    /// ([`ChainError::PackedLength`] otherwise).
+    pub fn try_unpack(&self, y: &[f64]) -> Result<(ChainState, CVec, CVec), ChainError> {
+        check_len(self.dim(), y)?;
+        Ok(self.unpack(y))
+    }
+
+    /// [`ChainSchrodinger::try_unpack`] for a state of the right length.
+    pub(crate) fn unpack(&self, y: &[f64]) -> (ChainState, CVec, CVec) {
         let d = self.size();
         let n = 4 * d * d;
         (

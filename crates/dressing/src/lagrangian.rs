@@ -349,8 +349,18 @@ impl PhiChain {
         y
     }
 
-    /// φ and φ' = −Fφ from a packed state.
-    pub fn phi_and_derivative(&self, y: &[f64]) -> (CMat, CMat) {
+    /// φ and φ' = −Fφ from a packed state of length [`crate::ode::OdeSystem::dim`]
+    /// ([`crate::chain::ChainError::PackedLength`] otherwise).
+    pub fn try_phi_and_derivative(
+        &self,
+        y: &[f64],
+    ) -> Result<(CMat, CMat), crate::chain::ChainError> {
+        crate::eigenfunction::check_len(crate::ode::OdeSystem::dim(self), y)?;
+        Ok(self.phi_and_derivative(y))
+    }
+
+    /// [`PhiChain::try_phi_and_derivative`] for a state of the right length.
+    pub(crate) fn phi_and_derivative(&self, y: &[f64]) -> (CMat, CMat) {
         let d = self.size();
         let n = 2 * d * d;
         let f = crate::chain::unpack_matrix(d, &y[..n]);

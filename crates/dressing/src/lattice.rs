@@ -13,7 +13,7 @@
 //! each integrated on its own (`ψ_n'' = (U_n − λ)ψ_n`), so that the relations above can be
 //! checked between independently integrated functions.
 
-use crate::chain::{pack_into, pack_matrix, unpack_matrix, PeriodicChain};
+use crate::chain::{pack_into, pack_matrix, unpack_matrix, ChainError, PeriodicChain};
 use crate::lax::CVec;
 use crate::linalg::{block_matrix, CMat};
 use crate::ode::OdeSystem;
@@ -160,8 +160,15 @@ impl LatticeEigen {
         y
     }
 
-    /// The point of a packed state.
-    pub fn point(&self, y: &[f64]) -> LatticePoint {
+    /// The point of a packed state of length [`OdeSystem::dim`]
+    /// ([`ChainError::PackedLength`] otherwise).
+    pub fn try_point(&self, y: &[f64]) -> Result<LatticePoint, ChainError> {
+        crate::eigenfunction::check_len(self.dim(), y)?;
+        Ok(self.point(y))
+    }
+
+    /// [`LatticeEigen::try_point`] for a state of the right length.
+    pub(crate) fn point(&self, y: &[f64]) -> LatticePoint {
         let (d, n) = self.sizes();
         let m = 2 * d * d;
         let (f, b) = self.chain.unpack(y);

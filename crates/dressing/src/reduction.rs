@@ -239,8 +239,15 @@ impl VChain {
         .pack()
     }
 
-    /// Unpack (V, V') (the length must be 4d²).
-    pub fn unpack(&self, y: &[f64]) -> (CMat, CMat) {
+    /// Unpack (V, V'): `y` must have 4d² entries ([`crate::chain::ChainError::PackedLength`]
+    /// otherwise).
+    pub fn try_unpack(&self, y: &[f64]) -> Result<(CMat, CMat), crate::chain::ChainError> {
+        let s = ChainState::try_unpack(self.dim(), y)?;
+        Ok((s.f, s.b))
+    }
+
+    /// [`VChain::try_unpack`] for a state of the right length.
+    pub(crate) fn unpack(&self, y: &[f64]) -> (CMat, CMat) {
         let s = ChainState::unpack(self.dim(), y);
         (s.f, s.b)
     }

@@ -6,6 +6,7 @@ use dressing::chain::{Chain, ChainState};
 use dressing::eigenfunction::{kernel_vector, BakerAkhiezer, ChainSchrodinger};
 use dressing::exact::example1::BandFormula;
 use dressing::lax::{invariant_rank, LaxMatrix};
+use dressing::linalg::CMat;
 use dressing::spectral::algebraic::AlgebraicSpectrum;
 use dressing::top::TopState;
 use nalgebra::DMatrix;
@@ -44,11 +45,11 @@ fn baker_akhiezer_functions_solve_the_schrodinger_equation() {
             let dpsi0 = (&cm * mu - &s.f) * &psi0;
             let mut ba = BakerAkhiezer::new(Chain::new(cm.clone(), c(0.0, 0.0)).unwrap(), mu);
             let y1 = end(&mut ba, &BakerAkhiezer::pack(&s, &psi0), 1.0);
-            let (s1, psi1) = ba.unpack(&y1);
+            let (s1, psi1) = ba.try_unpack(&y1).unwrap();
             let mut sch =
                 ChainSchrodinger::new(Chain::new(cm.clone(), c(0.0, 0.0)).unwrap(), lambda);
             let z1 = end(&mut sch, &ChainSchrodinger::pack(&s, &psi0, &dpsi0), 1.0);
-            let (_, phi1, _) = sch.unpack(&z1);
+            let (_, phi1, _) = sch.try_unpack(&z1).unwrap();
             let err = (&psi1 - &phi1).norm() / psi1.norm();
             assert!(err < 1e-9, "d = {d}, μ = {mu}: {err:e}");
             let lax1 = LaxMatrix::new(&cm, &s1.f, &s1.b);
@@ -80,10 +81,10 @@ fn a_wrong_initial_vector_is_not_an_eigenfunction() {
     let dpsi0 = (&cm * mu - &s.f) * &psi0;
     let mut ba = BakerAkhiezer::new(Chain::new(cm.clone(), c(0.0, 0.0)).unwrap(), mu);
     let y1 = end(&mut ba, &BakerAkhiezer::pack(&s, &psi0), 1.0);
-    let (_, psi1) = ba.unpack(&y1);
+    let (_, psi1) = ba.try_unpack(&y1).unwrap();
     let mut sch = ChainSchrodinger::new(Chain::new(cm, c(0.0, 0.0)).unwrap(), lambda);
     let z1 = end(&mut sch, &ChainSchrodinger::pack(&s, &psi0, &dpsi0), 1.0);
-    let (_, phi1, _) = sch.unpack(&z1);
+    let (_, phi1, _) = sch.try_unpack(&z1).unwrap();
     assert!((&psi1 - &phi1).norm() / psi1.norm() > 1e-3);
 }
 
@@ -139,4 +140,45 @@ fn the_integrals_of_the_top_have_full_rank() {
             assert!(rank_eq < want, "d = {d}: equilibrium rank {rank_eq}");
         }
     }
+}
+
+/// The state readers of the eigenfunction, lattice, φ and (vxx) systems refuse a state of the
+/// wrong length with a typed error instead of panicking.
+#[test]
+fn states_of_the_wrong_length_are_errors() {
+    use dressing::chain::{ChainError, PeriodicChain};
+    use dressing::lagrangian::PhiChain;
+    use dressing::lattice::LatticeEigen;
+    use dressing::reduction::VChain;
+    let cm = CMat::identity(2, 2) * c(1.5, 0.0);
+    let ch = || Chain::new(cm.clone(), c(0.0, 0.0)).unwrap();
+    let short = vec![0.0; 5];
+    let is_len = |e: ChainError| matches!(e, ChainError::PackedLength { got: 5, .. });
+    assert!(is_len(
+        BakerAkhiezer::new(ch(), c(1.0, 0.0))
+            .try_unpack(&short)
+            .unwrap_err()
+    ));
+    assert!(is_len(
+        ChainSchrodinger::new(ch(), c(1.0, 0.0))
+            .try_unpack(&short)
+            .unwrap_err()
+    ));
+    assert!(is_len(
+        PhiChain::new(ch())
+            .try_phi_and_derivative(&short)
+            .unwrap_err()
+    ));
+    assert!(is_len(
+        VChain::new(cm.clone())
+            .unwrap()
+            .try_unpack(&short)
+            .unwrap_err()
+    ));
+    let pc = PeriodicChain::new(cm.clone(), c(0.0, 0.0), 3).unwrap();
+    assert!(is_len(
+        LatticeEigen::new(pc, c(0.0, 0.0))
+            .try_point(&short)
+            .unwrap_err()
+    ));
 }

@@ -67,7 +67,8 @@ fn the_v_lagrangian_is_stationary_along_vxx() {
         let mut vc = VChain::new(cm.clone()).unwrap();
         let (v0, dv0) = (random_cmat(&mut rng, d, 0.3), random_cmat(&mut rng, d, 0.3));
         let dense = dense_run(&mut vc, &VChain::pack(&v0, &dv0), 1.5);
-        let path = Path::from_dense(&dense, 0.0, 1.5, 30, 8, |y| vc.unpack(y)).unwrap();
+        let path =
+            Path::from_dense(&dense, 0.0, 1.5, 30, 8, |y| vc.try_unpack(y).unwrap()).unwrap();
         let ks = gl_basis(d);
         // the action is a cubic polynomial in ε: Cauchy's integral on 32 points is exact
         let (defect, _) = worst_defect(&VLagrangian::new(&cm).unwrap(), &path, &ks, 2, RADIUS);
@@ -98,8 +99,10 @@ fn the_phi_lagrangian_is_stationary_along_chains() {
             let y0 = PhiChain::pack(&s0, &CMat::identity(d, d));
             assert_eq!(y0.len(), pc.dim());
             let dense = dense_run(&mut pc, &y0, 1.5);
-            let path =
-                Path::from_dense(&dense, 0.0, 1.5, 30, 8, |y| pc.phi_and_derivative(y)).unwrap();
+            let path = Path::from_dense(&dense, 0.0, 1.5, 30, 8, |y| {
+                pc.try_phi_and_derivative(y).unwrap()
+            })
+            .unwrap();
             defects.push(worst_defect(&lag, &path, &ks, 2, RADIUS).0);
         }
         assert!(defects[0] < DEFECT_TOL, "d = {d}: defect {:e}", defects[0]);

@@ -39,7 +39,7 @@ fn lattice_lax_pairs_hold_along_closed_chains() {
             let dense = dense_run(&mut sys, &y0, 1.0);
             let mut y1 = vec![0.0; y0.len()];
             dense.eval(1.0, &mut y1).unwrap();
-            let r = lattice_residuals(&sys.point(&y1), lambda);
+            let r = lattice_residuals(&sys.try_point(&y1).unwrap(), lambda);
             for (name, (val, tol)) in ["DLA", "TLA", "UFf", "UFv", "vbx"]
                 .iter()
                 .zip(r.iter().zip([1e-10, 1e-10, 1e-13, 1e-13, 1e-13]))
@@ -53,7 +53,7 @@ fn lattice_lax_pairs_hold_along_closed_chains() {
                 y_bad[off] += 0.1;
                 let dense = dense_run(&mut sys, &y_bad, 1.0);
                 dense.eval(1.0, &mut y1).unwrap();
-                let bad = lattice_residuals(&sys.point(&y1), lambda);
+                let bad = lattice_residuals(&sys.try_point(&y1).unwrap(), lambda);
                 assert!(bad[0] > 1e-3, "d = {d}, N = {n}: {bad:?}");
             }
         }

@@ -183,7 +183,7 @@ fn fb_maps_solutions_of_vxx_to_solutions_of_the_chain() {
         let mut vc = VChain::new(cm.clone()).unwrap();
         let (v0, dv0) = (random_cmat(&mut rng, d, 0.4), random_cmat(&mut rng, d, 0.4));
         let y1 = integrate(&mut vc, &VChain::pack(&v0, &dv0), 1.0);
-        let (v1, dv1) = vc.unpack(&y1);
+        let (v1, dv1) = vc.try_unpack(&y1).unwrap();
         let mut ch = Chain::new(cm, c(0.0, 0.0)).unwrap();
         let s0 = vc.chain_state(&v0, &dv0);
         let s1 = end_state(&mut ch, &s0);
@@ -219,7 +219,7 @@ fn the_symmetric_reduction_of_vxx_and_the_degenerate_case() {
         let (a, b) = (random_cmat(&mut rng, d, 0.4), random_cmat(&mut rng, d, 0.4));
         let (v0, dv0) = (&a + a.transpose(), &b + b.transpose());
         let y1 = integrate(&mut vc, &VChain::pack(&v0, &dv0), 1.0);
-        let (v1, dv1) = vc.unpack(&y1);
+        let (v1, dv1) = vc.try_unpack(&y1).unwrap();
         let scale = 1.0 + v1.norm() + dv1.norm();
         let defect = ((&v1 - v1.transpose()).norm() + (&dv1 - dv1.transpose()).norm()) / scale;
         assert!(defect < 1e-12, "d = {d}: {defect:e}");
