@@ -1,7 +1,8 @@
 //! A seeded mutation fuzzer of the problem loader and the entry points: the shipped examples
 //! with numbers replaced by extreme values, lines deleted or repeated, characters inserted,
 //! are read by `problem::from_toml` and, when they load, simulated, their spectra computed at
-//! points and on a window, and their levels computed, each with a small budget. The contract:
+//! points and on a window (for tops and the satellite by the algebraic route), their levels and a
+//! Darboux transformation below the spectrum computed, each with a small budget. The contract:
 //! an `Ok` with finite numbers or a typed error; no panic, no case beyond a time bound, no
 //! allocation beyond a memory bound (a global allocator tracks the bytes live).
 //!
@@ -189,6 +190,19 @@ fn exercise(text: &str) {
                     }
                 }
             }
+            // a Darboux transformation below the spectrum, tabulated on a short grid
+            if let Ok(dt) =
+                dressing::DarbouxTransform::below_spectrum(spec.potential.clone(), -50.0)
+            {
+                if let Ok(table) = dt.tabulate(8) {
+                    for m in &table {
+                        for z in m.iter() {
+                            finite(z.re, "Darboux potential", text);
+                            finite(z.im, "Darboux potential", text);
+                        }
+                    }
+                }
+            }
             if let Ok((levels, _)) = dressing::levels(spec, 2) {
                 for l in levels {
                     finite(l.lambda, "level", text);
@@ -196,7 +210,26 @@ fn exercise(text: &str) {
                 }
             }
         }
-        _ => {
+        other => {
+            if matches!(other, System::Top(..) | System::Satellite(..)) {
+                // the algebraic route of Theorem 4 (no integration, no period search)
+                let opts = SpectrumOptions {
+                    route: Some(dressing::spectral::spectrum::Route::Algebraic),
+                    ..Default::default()
+                };
+                if let Ok(r) =
+                    dressing::spectrum(other, Some((-5.0, 20.0)), Some(&[0.5, 3.0]), &opts)
+                {
+                    for a in r.algebraic.iter() {
+                        for e in &a.edges {
+                            finite(e.lambda, "algebraic edge", text);
+                        }
+                        for b in &a.bands {
+                            finite(b.lo, "algebraic band edge", text);
+                        }
+                    }
+                }
+            }
             let x0 = p.integrate.x_start.unwrap_or(0.0);
             let x_end = p.integrate.x_end.unwrap_or(10.0);
             let short = x0 + (x_end - x0).clamp(-0.5, 0.5);
