@@ -12,7 +12,7 @@
 //! and `F` solves (uf), equivalently (ufb) `U = −F' + F² + B`, `B' = [B, F]`. The map
 //! `ψ ↦ ψ̃ = ψ' + Fψ = Aψ` sends solutions of (psixx) for `U` to solutions for `Ũ`; in operator
 //! form (factorization) `L = ĀA + B`, `L̃ = AĀ + B`, `A = D + F`, `Ā = −D + F`. The inverse is
-//! `ψ = (λI − B)⁻¹Āψ̃` (ERRATA item 7: the paper prints `(B − λI)⁻¹`, the sign is wrong),
+//! `ψ = (λI − B)⁻¹Āψ̃` (erratum E7: the paper prints `(B − λI)⁻¹`, the sign is wrong),
 //! which needs λ ∉ spec B = spec Λ.
 //!
 //! φ is integrated once with DOP853 ([`crate::ode::Dop853`]) from `φ(x0)`, `φ'(x0)` and kept
@@ -608,7 +608,7 @@ impl DarbouxTransform {
         Ok((pt, dpt))
     }
 
-    /// The inverse DT `ψ = (λI − B)⁻¹Āψ̃`, `Āψ̃ = −ψ̃' + Fψ̃` (ERRATA item 7), with
+    /// The inverse DT `ψ = (λI − B)⁻¹Āψ̃`, `Āψ̃ = −ψ̃' + Fψ̃` (erratum E7), with
     /// `ψ' = ψ̃ − Fψ`. Refused with [`DarbouxError::LambdaInSpectrumB`] when λ is within
     /// `1e-10·max(1, |β|)` of an eigenvalue β of Λ (= spec B), where `λI − B` is singular.
     pub fn invert(

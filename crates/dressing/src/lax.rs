@@ -2,7 +2,7 @@
 //! (specC), and the first integrals.
 //!
 //! For the period-one chain (fbtop), `𝓛(μ) = μ²C² − μ(CF + FC) − B` and `𝓐 = F − μC` satisfy
-//! `𝓛' = [𝓛, 𝓐] − 2μαC` (PQfb, with the sign of ERRATA item 10). The spectral curve (specC) is
+//! `𝓛' = [𝓛, 𝓐] − 2μαC` (PQfb, with the sign of erratum E10). The spectral curve (specC) is
 //! `det(𝓛(μ) + λI) = 0`; as a polynomial it is `Σ c_ab μ^a λ^b` with `a ≤ 2(d − b)`, and the
 //! top coefficients `c_{2(d−b), b}` (including `c_{0,d} = 1`) depend on C only.
 //!

@@ -1,6 +1,6 @@
 //! Tests of the matrix Darboux transformations (section "Matrix Darboux transformations and
-//! dressing chain"): (u1), (uf), (ufb), (phiB), (phiU), (factorization), the inverse (ERRATA
-//! item 7), the iterations (ALLA), (ufbn), (fbx) and the zero-curvature form (FU), (UFf).
+//! dressing chain"): (u1), (uf), (ufb), (phiB), (phiU), (factorization), the inverse (erratum
+//! E7), the iterations (ALLA), (ufbn), (fbx) and the zero-curvature form (FU), (UFf).
 //!
 //! Tolerances. φ and ψ are integrated by DOP853 at rtol = 1e-13 over intervals of length ≤ π
 //! on which the solutions grow by at most a few orders of magnitude, so the dense outputs
@@ -225,7 +225,7 @@ fn transformed_solution_solves_new_equation() {
     }
 }
 
-/// The inverse ψ = (λI − B)⁻¹Āψ̃ recovers ψ and ψ' (ERRATA item 7); the printed
+/// The inverse ψ = (λI − B)⁻¹Āψ̃ recovers ψ and ψ' (erratum E7); the printed
 /// (B − λI)⁻¹ gives −ψ. At λ ∈ spec B it is refused.
 #[test]
 fn inverse_recovers_psi() {
@@ -422,7 +422,7 @@ fn isospectral_pseudo_mathieu() {
     let b2 = band_structure(&t, -1.0, 5.0, &opts).unwrap();
     println!("U edges {:?}", b1.edges);
     println!("Ũ edges {:?}", b2.edges);
-    // The bottom edge −A²/4 is a degenerate resonance (multiplicity 0 → 4, ERRATA item 16);
+    // The bottom edge −A²/4 is a degenerate resonance (multiplicity 0 → 4, erratum E16);
     // the scan must report it as one classified edge for both operators.
     let clean = |b: &dressing::spectral::bands::BandStructure| {
         assert!(

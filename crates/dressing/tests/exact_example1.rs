@@ -320,7 +320,7 @@ fn band_formula_matches_floquet_band_structure() {
                 e.kind.name(),
                 e.lambda
             );
-            // ERRATA 6: ±R antiperiodic for rotations, periodic for librations; λ0 resonance
+            // erratum E6: ±R antiperiodic for rotations, periodic for librations; λ0 resonance
             let kind = if Some(lam) == bf.lambda0 {
                 EdgeKind::Resonance
             } else if regime == Regime::Rotation {
@@ -418,7 +418,7 @@ fn named_problems_build_and_pass_check_state() {
     assert!((top2d.build)(&g).is_err());
 }
 
-/// ERRATA 1 and 14: the e(2) bracket {ω,u} = v, {ω,v} = −u, {u,v} = 0 with H = ω² + βu
+/// erratum E1 and 14: the e(2) bracket {ω,u} = v, {ω,v} = −u, {u,v} = 0 with H = ω² + βu
 /// generates (2dtop) = (Bog2) and has the Casimir u² + v²; the printed {ω,v} = −uv does
 /// neither. `Top::hamiltonian` is −(J1 + J2)(ω² + βu).
 #[test]
@@ -451,7 +451,7 @@ fn bracket_and_hamiltonian() {
     }
 }
 
-/// ERRATA 5: in libration the amplitude of ω is A = √(|β|R + H0), the frequency
+/// erratum E5: in libration the amplitude of ω is A = √(|β|R + H0), the frequency
 /// √(2|β|R); and (omega) with k² > 1 is the same function as the cn form.
 #[test]
 fn libration_amplitude_and_the_dn_form() {

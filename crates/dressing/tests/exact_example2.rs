@@ -111,7 +111,7 @@ fn pseudo_mathieu_bloch_solutions() {
                 cases.push((-z.sqrt(), lambda));
             }
         }
-        // ρ = 0 at λ = 1 ± A (ERRATA 16: the printed φ₀ vanishes at λ = 1 + A)
+        // ρ = 0 at λ = 1 ± A (erratum E16: the printed φ₀ vanishes at λ = 1 + A)
         cases.push((c(0.0, 0.0), 1.0 + a));
         cases.push((c(0.0, 0.0), 1.0 - a));
         for (rho, lambda) in cases {
@@ -250,7 +250,7 @@ fn remark_change_of_variables_and_errata_17() {
         let nu = c(-0.3, 1.1);
         let det = (m[(0, 0)] - nu) * (m[(1, 1)] - nu) - m[(0, 1)] * m[(1, 0)];
         assert!((det - s.chain_curve(mu, nu)).norm() < 1e-12);
-        // ERRATA 17: A = 2k₂cos ω₀ is 2β/γ² only when k₁ sin²ω₀ = 1
+        // erratum E17: A = 2k₂cos ω₀ is 2β/γ² only when k₁ sin²ω₀ = 1
         let r = s.rescaled_amplitude().unwrap();
         assert!((r - a).abs() > 1e-3, "({k1},{k2},{w0}) {r} vs {a}");
         let t = PseudoMathieuChain::new(1.0 / w0.sin().powi(2), k2, w0, w1).unwrap();
@@ -352,7 +352,7 @@ fn ground_states_raising_and_lowering() {
                     (t - s.cf_plus_fc(x) * p).norm()
                         < 1e-12 * (t.norm() + 1e-300) + 1e-14 * p.norm()
                 );
-                // lowering (ERRATA 8): C⁻¹Aψ̃ = C⁻¹AĀCψ = (L + 2α)ψ = 2αψ
+                // lowering (erratum E8): C⁻¹Aψ̃ = C⁻¹AĀCψ = (L + 2α)ψ = 2αψ
                 let low = cinv * (t1 + f * t);
                 e_low = e_low.max(
                     (low - p * (2.0 * al)).norm() / (low.norm() + 2.0 * al * p.norm() + 1e-300),
@@ -360,7 +360,7 @@ fn ground_states_raising_and_lowering() {
                 // |φ̃| bounded, hence |ψ| ≤ M e^{−αx²/2}
             }
             norms.push(norm2);
-            // decay well beyond the integration window: |φ̃| stays bounded (ERRATA 12)
+            // decay well beyond the integration window: |φ̃| stays bounded (erratum E12)
             let m = (0..200)
                 .map(|j| gs.phi_tilde(cc, -100.0 + j as f64).map(|z| z.norm())[0])
                 .fold(0.0f64, f64::max);
@@ -370,7 +370,7 @@ fn ground_states_raising_and_lowering() {
             "α={al} k={k} γ={g}: |Aψ| {e_a:.1e}, |Lψ| {e_l:.1e}, |(L−2α)ψ̃| {e_r:.1e}, |C⁻¹Aψ̃−2αψ| {e_low:.1e}, ‖ψ‖² {norms:.3?}"
         );
         assert!(e_a < 1e-10 && e_l < 1e-10 && e_r < 1e-10 && e_low < 1e-10);
-        // ERRATA 8: ĀC⁻¹ψ = (C⁻¹F + FC⁻¹)ψ is not at level 2α (second derivative by
+        // erratum E8: ĀC⁻¹ψ = (C⁻¹F + FC⁻¹)ψ is not at level 2α (second derivative by
         // central differences, h = 1e-3, good to ~1e-6)
         let hat = |x: f64| {
             let f = s.f(x);
@@ -452,7 +452,7 @@ fn phieq_figure_against_integration() {
     }
     println!("figure (phieq) real parts vs DOP853 on [−20, 20]: {worst:.1e}");
     assert!(worst < 1e-9, "{worst:e}");
-    // ERRATA 12: |φ| tends to a nonzero constant (≈ 35.9 for (1, 0), 71.8 for (0, 1)), the
+    // erratum E12: |φ| tends to a nonzero constant (≈ 35.9 for (1, 0), 71.8 for (0, 1)), the
     // closed forms e^{πc/2}√(cosh πc) and e^{πc/2}√(sinh(πc)/c)/(2√γ), c = k²/(4γ)
     let p = dressing::special::PhiEq::new(FIGURE_K, FIGURE_GAMMA).unwrap();
     let cc = FIGURE_K * FIGURE_K / (4.0 * FIGURE_GAMMA);
@@ -556,7 +556,7 @@ fn named_problems_build() {
     assert!(bands(f64::INFINITY).is_err());
 }
 
-/// ERRATA 11: along solutions of (phieq), w' = 2γxr' and r'' + 2γxw − 4k²r = 0 (derivatives
+/// erratum E11: along solutions of (phieq), w' = 2γxr' and r'' + 2γxw − 4k²r = 0 (derivatives
 /// by central differences of the exact r' = 2Re(φ̄φ') and of w), I = r'² + w² − 4k²r² is
 /// conserved; the printed w'' − 2γxr' = 0 and r'' + 2γxw − 4k²r² = 0 fail.
 #[test]
@@ -587,7 +587,7 @@ fn errata_11_rw_system() {
             p2 = p2.max((ddr + 2.0 * g * x * m.w - 4.0 * k * k * m.r * m.r).abs() / sc);
         }
     }
-    println!("ERRATA 11: corrected {e1:.1e}, {e2:.1e}; ΔI {ei:.1e}; printed {p1:.1e}, {p2:.1e}");
+    println!("erratum E11: corrected {e1:.1e}, {e2:.1e}; ΔI {ei:.1e}; printed {p1:.1e}, {p2:.1e}");
     assert!(e1 < 1e-6 && e2 < 1e-6 && ei < 1e-12);
     assert!(p1 > 1e-2 && p2 > 1e-2);
 }

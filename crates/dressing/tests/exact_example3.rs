@@ -341,7 +341,7 @@ fn soliton_state_curve_and_psi() {
     }
 }
 
-/// ERRATA item 13: the soliton is the k → 0 limit of −U(ix + K + iK') of (e3:u), conjugated
+/// erratum E13: the soliton is the k → 0 limit of −U(ix + K + iK') of (e3:u), conjugated
 /// by diag(1, −1). By sn(ix + K + iK' | k) = dn(x | k'²)/k (Jacobi's imaginary transformation),
 /// k²s² = dn²(x | k'²) and k·ds/du = i k'² sn cn(x | k'²) there, so the shifted potential is
 /// real-variable; it tends to the soliton as O(k²).
@@ -365,7 +365,7 @@ fn soliton_is_limit_of_shifted_e3u() {
             worst = worst.max(max_abs(&(m - sol.eval(x))));
         }
         println!(
-            "ERRATA 13 limit, k = {k}: max |−DUD(ix+K+iK') − U_soliton| = {worst:.2e} = {:.1} k²",
+            "erratum E13 limit, k = {k}: max |−DUD(ix+K+iK') − U_soliton| = {worst:.2e} = {:.1} k²",
             worst / (k * k)
         );
         assert!(worst < 100.0 * k * k, "ratio {}", worst / (k * k));

@@ -272,7 +272,7 @@ fn complete_integrals_against_mpmath() {
     assert!(ellip_k(1.5).is_nan() && ellip_e(2.0).is_nan() && ellip_k(f64::NAN).is_nan());
 }
 
-/// Quarter periods outside [0, 1): m > 1 (librations, ERRATA item 5) and m < 0, against the
+/// Quarter periods outside [0, 1): m > 1 (librations, erratum E5) and m < 0, against the
 /// integral K(1/m)/√m resp. K(m) from the reference file and the functions' own periodicity.
 #[test]
 fn quarter_period_all_m() {
@@ -490,7 +490,7 @@ fn phieq_against_mpmath() {
     eprintln!("(phieq): max normwise relative error {worst:.1e}");
 }
 
-/// ERRATA item 12 at the figure's k = 0.5, γ = 0.05: |e| → 35.9, |o| → 71.8, from the
+/// erratum E12 at the figure's k = 0.5, γ = 0.05: |e| → 35.9, |o| → 71.8, from the
 /// matched asymptotic amplitudes and from the values at large x; the closed forms
 /// lim|e| = e^{πc/2}√cosh(πc), lim|o| = e^{πc/2}√(sinh(πc)/c)/(2√γ), c = k²/(4γ) (DLMF 13.7.2
 /// with |Γ(½+iy)|² = π/cosh πy, |Γ(1+iy)|² = πy/sinh πy, DLMF 5.4.3–4) to 1e-14; and one
@@ -514,7 +514,7 @@ fn phieq_errata_12_limits() {
     assert!((ao.a_plus.norm() - lim_o).abs() < 1e-14 * lim_o);
     assert!(
         (lim_e - 35.9).abs() < 0.05 && (lim_o - 71.8).abs() < 0.05,
-        "ERRATA 12 numbers"
+        "erratum E12 numbers"
     );
     // Parity: the same moduli at −∞.
     assert!((ae.a_minus.norm() - lim_e).abs() < 1e-14 * lim_e);
@@ -582,7 +582,7 @@ fn phieq_errata_12_limits() {
     }
 }
 
-/// ERRATA item 11: I = r'² + w² − 4k²r² is conserved along solutions (checked at 400 points
+/// erratum E11: I = r'² + w² − 4k²r² is conserved along solutions (checked at 400 points
 /// of [−60, 60] for the figure's data and two others), and equals −(k²|φ|² − |φ'|²)²/k².
 /// Both sides are O(|φ|⁴): the tolerance 1e-13·(|φ|² + |φ'|²/k²)² allows the ~1e-16
 /// relative errors of φ, φ' times the cancellation in I.

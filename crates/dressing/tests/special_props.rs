@@ -1,7 +1,7 @@
 //! Identities of `dressing::special` as property tests: Pythagorean relations, the
 //! differential equations (DLMF 22.13.1–3, 22.16.1), periodicity and the addition theorem
-//! (DLMF 22.4, 22.8.1), the reciprocal-modulus form used in ERRATA item 5, parity, and the
-//! conservation law of ERRATA item 11 along solutions of (phieq).
+//! (DLMF 22.4, 22.8.1), the reciprocal-modulus form used in erratum E5, parity, and the
+//! conservation law of erratum E11 along solutions of (phieq).
 
 use dressing::special::{hermite_functions, jacobi, rw_quantities, JacobiParam, PhiEq};
 use num_complex::Complex64;
@@ -82,7 +82,7 @@ proptest! {
     }
 
     /// The reciprocal-modulus transformation dn(z | m) = cn(√m z | 1/m) behind the libration
-    /// formula of ERRATA item 5, for m > 1 and for 0 < m < 1 (so that both code paths, the
+    /// formula of erratum E5, for m > 1 and for 0 < m < 1 (so that both code paths, the
     /// direct one and the transformed one, are exercised). The argument √m·z is rounded here,
     /// which costs ε|√m z| times a derivative ≤ √max(m, 1/m).
     #[test]
@@ -118,7 +118,7 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(13), ..ProptestConfig::default() })]
 
-    /// ERRATA item 11 along random solutions of (phieq): I = r'² + w² − 4k²r² is the same at
+    /// erratum E11 along random solutions of (phieq): I = r'² + w² − 4k²r² is the same at
     /// x and at 0 (k ∈ [0.2, 2], |γ| ∈ [0.02, 2] of either sign, |x| ≤ 80). I = O(|φ|⁴)
     /// with cancellation, so the tolerance is 1e-13·(|φ|² + |φ'|²/k²)² (values good to ~1e-16).
     #[test]

@@ -1,5 +1,5 @@
 //! The algebraic route of Theorem 4 (`dressing::spectral::algebraic`) against independent
-//! truths: the closed forms of Example 1 ((Spectop), λ0 from ERRATA item 4), the Floquet band
+//! truths: the closed forms of Example 1 ((Spectop), λ0 from erratum E4), the Floquet band
 //! edges of `tests/data/reference/top2d-paper-cases.json` (copy of the shared reference data) (embedded below), and the purely
 //! imaginary eigenvalues μ of the quadratic eigenproblem (spectop) computed by nalgebra's real
 //! Schur form of its 2d×2d linearisation (no code shared with the module).
@@ -89,7 +89,7 @@ fn top2d(s: &RefSet) -> (Vec<f64>, RMat, RMat, RMat) {
     (vec![s.j1, s.j2], omega, m, p)
 }
 
-/// The largest root λ0 of (δ − δ⁻¹)²λ² + 2h(δ + δ⁻¹)λ + h² + 4R² (ERRATA item 4), in the
+/// The largest root λ0 of (δ − δ⁻¹)²λ² + 2h(δ + δ⁻¹)λ + h² + 4R² (erratum E4), in the
 /// cancellation-free form c / (a λ_other).
 fn lambda0(delta: f64, h: f64, r: f64) -> Option<f64> {
     let a = (delta - 1.0 / delta).powi(2);
@@ -253,7 +253,7 @@ fn example1_edges_match_paper_formulas() {
         let bands = sp.bands(-1e3, f64::INFINITY);
         eprintln!("{}: bands {bands:?}", s.label);
         // No critical value other than the edges; in case B the other root of the quadratic of
-        // ERRATA item 4 (a collision of two negative roots ρ², at λ ≈ −198) lies below the
+        // erratum E4 (a collision of two negative roots ρ², at λ ≈ −198) lies below the
         // lower bound of the spectrum, where no edge can be and no candidate is searched.
         assert!(sp.critical_values(-1e4, 1e4).iter().all(|c| c.is_edge()));
         if case_b {
@@ -280,7 +280,7 @@ fn example1_edges_match_paper_formulas() {
 }
 
 /// r(z; λ) is (Spectop) with ρ² = J1 J2 z, and Disc_z r = (J1 J2)² times the quadratic of
-/// ERRATA item 4. Relative tolerance 1e-12: the coefficients are interpolated by a DFT on a
+/// erratum E4. Relative tolerance 1e-12: the coefficients are interpolated by a DFT on a
 /// torus whose values are ~1e4, with round-off ~1e-16 of that.
 #[test]
 fn example1_polynomial_and_discriminant_match_spectop() {
@@ -325,7 +325,7 @@ fn example1_polynomial_and_discriminant_match_spectop() {
 /// The λ convention. The potential of (schbog) is U = Ω² − Ω' + P; for Example 1 Ω² = −ω² I
 /// and ω² = H0 − βu, so U = (Utop) exactly, −H0 I included, and Ũ = SUS⁻¹ (Utoptil) has the
 /// same spectrum. Hence the λ of (spectop) is the λ of L = −D² + Ũ with Ũ as printed: shift
-/// zero (ERRATA item 6). Checked here on the initial data, then on the edges.
+/// zero (erratum E6). Checked here on the initial data, then on the edges.
 #[test]
 fn example1_lambda_convention_no_shift() {
     for s in &REF {

@@ -1,5 +1,5 @@
 //! Band structures against closed forms: the pseudo-Mathieu operator (A) and its
-//! characteristic equation (chareq), including the closed gaps (ERRATA item 16).
+//! characteristic equation (chareq), including the closed gaps (erratum E16).
 
 use dressing::ode::magnus::MagnusOrder;
 use dressing::spectral::bands::{band_structure, BandOptions, EdgeKind};

@@ -1,5 +1,5 @@
 //! Discrete spectra of confining matrix Schrödinger operators (Example 2, (pot2), (disc);
-//! the scalar case C = cI of the 2×2 theorem; ERRATA item 15).
+//! the scalar case C = cI of the 2×2 theorem; erratum E15).
 //!
 //! Tolerances: the rotated-frame matrix of (pot2) is exact, so its levels are limited only by
 //! basis truncation (driven below 1e-11 by the solver's own tolerance) and rounding of the
@@ -19,7 +19,7 @@ use num_complex::Complex64;
 /// (α, k, γ, ω₁ − ω₀) of the (pot2) cases checked.
 const CASES: [(f64, f64, f64, f64); 4] = [
     (1.0, 0.5, 0.05, 0.0), // the figure's parameters
-    (1.0, 3.0, 2.0, 0.0),  // ERRATA 15: λ_min(U) dips to −37
+    (1.0, 3.0, 2.0, 0.0),  // erratum E15: λ_min(U) dips to −37
     (2.5, 1.0, -0.7, 0.9), // α ≠ 1, γ < 0, ω₁ ≠ ω₀
     (0.4, 1.5, 0.3, -1.3), // α < 1
 ];
@@ -312,7 +312,7 @@ fn bad_input_gives_typed_errors() {
         galerkin_levels(&nan_u, 3, &GalerkinOptions::default()),
         Err(DiscreteError::NonFinite { .. })
     ));
-    // Too small a basis for the hard (ERRATA 15) case in the unrotated frame: NotConverged.
+    // Too small a basis for the hard (erratum E15) case in the unrotated frame: NotConverged.
     let hard = osc(1.0, 3.0, 2.0, 0.0);
     let small = GalerkinOptions {
         n_basis: Some(40),

@@ -13,7 +13,7 @@ fn reference() -> serde_json::Value {
     serde_json::from_str(include_str!("data/reference/top2d-paper-cases.json")).unwrap()
 }
 
-/// λ0 of case B: the largest root of (δ − δ⁻¹)²λ² + 2h(δ + δ⁻¹)λ + h² + 4R² = 0 (ERRATA 4).
+/// λ0 of case B: the largest root of (δ − δ⁻¹)²λ² + 2h(δ + δ⁻¹)λ + h² + 4R² = 0 (erratum E4).
 fn lambda0(delta: f64, h: f64, r: f64) -> f64 {
     let a = (delta - 1.0 / delta).powi(2);
     let b = 2.0 * h * (delta + 1.0 / delta);
@@ -39,7 +39,7 @@ fn two_dimensional_top_bands_match_the_paper_and_the_reference() {
         // the period from event location on the DOP853 interpolant at rtol 1e-13
         let tp = pot.found_period().unwrap();
         assert!((tp - t).abs() < 1e-10 * t, "{label}: period {tp} vs {t}");
-        // S U S⁻¹ is symmetric on the solution (Theorem 4, ERRATA 2): to round-off
+        // S U S⁻¹ is symmetric on the solution (Theorem 4, erratum E2): to round-off
         assert!(
             pot.asymmetry < 1e-12,
             "{label}: asymmetry {:e}",

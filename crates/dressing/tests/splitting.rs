@@ -538,7 +538,7 @@ fn isospectral_chain_order() {
 /// Example 1 (2dtop): the angular velocity follows (omega) ω(t) = A dn(At − t₀, k),
 /// A² = |β|R + H₀, k² = 2|β|R/(|β|R + H₀), here with v₀ = 0 and βu₀ < 0 so that ω₀ = A is the
 /// maximum and t₀ = 0. Rotation: examples/top-2d.toml (k² < 1). Libration: ω₀ = 1 (k² > 1, the
-/// formula through dn(z | m) = cn(√m z | 1/m), ERRATA item 5). Over ten periods at
+/// formula through dn(z | m) = cn(√m z | 1/m), erratum E5). Over ten periods at
 /// h = 0.005 the order-8 splitting matches to 1e-10 relative to A (measured ~1e-12), Strang to
 /// 1e-3 (its error ~ (hA)² ~ 1e-4 times a phase growth).
 #[test]

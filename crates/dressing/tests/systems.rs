@@ -1,6 +1,6 @@
 //! The systems of the paper against their defining equations and against each other:
 //! (fbtop) residuals, (fbx)+(perN) against the block reduction, (Bog2) against (fbtop) under
-//! (redtop), (Bel) against (Bog2), and the Lax equation (PQfb) with the sign of ERRATA item 10.
+//! (redtop), (Bel) against (Bog2), and the Lax equation (PQfb) with the sign of erratum E10.
 
 use dressing::chain::{Chain, ChainState, PeriodicChain};
 use dressing::lax::LaxMatrix;
@@ -54,7 +54,7 @@ proptest! {
         prop_assert!(rel(&dp.f, &ds.f) < 1e-15 && rel(&dp.b, &ds.b) < 1e-15);
     }
 
-    /// (PQfb) with the sign of ERRATA item 10: 𝓛' = [𝓛, 𝓐] − 2μαC with 𝓐 = F − μC, where
+    /// (PQfb) with the sign of erratum E10: 𝓛' = [𝓛, 𝓐] − 2μαC with 𝓐 = F − μC, where
     /// 𝓛' = −μ(CF' + F'C) − B' from the derivative of (fbtop).
     #[test]
     fn lax_equation_holds(seed in any::<u64>(), d in 1usize..6, mr in -2.0..2.0f64, mi in -2.0..2.0f64) {

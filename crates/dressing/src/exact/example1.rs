@@ -18,18 +18,18 @@
 //! time of [`Top`] (checked in `tests/exact_example1.rs` against DOP853 runs of `Top`).
 //! The pendulum of the text, `u = R cos q`, `v = R sin q`, has `q' = 2ω`.
 //!
-//! **Bracket and Hamiltonian** (ERRATA 1, 14). (PB) as printed, `{ω, v} = −uv`, does not
+//! **Bracket and Hamiltonian** (errata E1, E14). (PB) as printed, `{ω, v} = −uv`, does not
 //! generate (2dtop); `{ω, u} = v`, `{ω, v} = −u`, `{u, v} = 0` does, with the Casimir
 //! `R² = u² + v²` and `H = ω² + βu` (the positive form; [`Top::hamiltonian`] is
 //! `−(J1 + J2)(ω² + βu)`).
 //!
-//! **Solution** (Jac), (omega), ERRATA 5. With `H0 = ω0² + βu0 ≥ −|β|R`, `σ = sign β`
+//! **Solution** (Jac), (omega), erratum E5. With `H0 = ω0² + βu0 ≥ −|β|R`, `σ = sign β`
 //! (σ = 1 for β = 0), `A² = |β|R + H0`:
 //! - rotation, `H0 > |β|R`, `k² = 2|β|R/A² < 1`: `ω = s A dn(At + z0, k)` with `s = sign ω0`,
 //!   `u = σR(sn² − cn²)`, `v = −2sσR sn cn`; period `2K(k)/A`;
 //! - libration, `−|β|R < H0 < |β|R` (`k² > 1`), `a = √(2|β|R)`, `κ² = 1/k² = A²/a²`:
 //!   `ω = A cn(at + z0, κ)`, `u = σR(κ² sn² − dn²)`, `v = −2σRκ sn dn`; period `4K(κ)/a`.
-//!   The amplitude is `A`, as `dn(z, k) = cn(kz, 1/k)` gives from (omega); ERRATA 5 prints
+//!   The amplitude is `A`, as `dn(z, k) = cn(kz, 1/k)` gives from (omega); erratum E5 prints
 //!   `√(2|β|R)` in front of `cn`, which is the frequency, not the amplitude (`ω(0)² ≤ A²`);
 //! - the separatrix `H0 = |β|R` (`k = 1`, `dn = sech`, not periodic) and the equilibria.
 //!
@@ -67,7 +67,7 @@ pub enum Regime {
     /// `H0 > |β|R`: the pendulum rotates, ω keeps its sign; `k² < 1` in (omega).
     Rotation,
     /// `−|β|R < H0 < |β|R`: the pendulum librates, ω changes sign; `k² > 1` in (omega)
-    /// (ERRATA 5).
+    /// (erratum E5).
     Libration,
     /// `H0 = |β|R` off the equilibrium: `ω = ±A sech(At + z0)`, not periodic.
     Separatrix,
@@ -289,7 +289,7 @@ impl Top2d {
     pub fn r(&self) -> f64 {
         self.r
     }
-    /// The energy `H0 = ω0² + βu0` (Jac) (the positive form, ERRATA 14).
+    /// The energy `H0 = ω0² + βu0` (Jac) (the positive form, erratum E14).
     pub fn h0(&self) -> f64 {
         self.h0
     }
@@ -307,7 +307,7 @@ impl Top2d {
         self.amp
     }
     /// The parameter of the Jacobi functions used: `k²` of (omega) for rotations and the
-    /// separatrix, `κ² = 1/k²` for librations (ERRATA 5), 0 at an equilibrium.
+    /// separatrix, `κ² = 1/k²` for librations (erratum E5), 0 at an equilibrium.
     pub fn parameter(&self) -> f64 {
         self.m
     }
@@ -316,7 +316,7 @@ impl Top2d {
         self.init
     }
 
-    /// The period of (ω, u, v) (ERRATA 5): `2K(k)/A` for rotations, `4K(κ)/√(2|β|R)` for
+    /// The period of (ω, u, v) (erratum E5): `2K(k)/A` for rotations, `4K(κ)/√(2|β|R)` for
     /// librations; `None` on the separatrix and at equilibria.
     pub fn period(&self) -> Option<f64> {
         match self.regime {
@@ -326,7 +326,7 @@ impl Top2d {
         }
     }
 
-    /// `(ω, u, v)` at time t (omega), ERRATA 5.
+    /// `(ω, u, v)` at time t (omega), erratum E5.
     pub fn state(&self, t: f64) -> [f64; 3] {
         let (sg, r) = (self.sigma, self.r);
         match self.regime {
@@ -394,7 +394,7 @@ impl Top2d {
     }
 
     /// (Utoptil): `Ũ = SUS⁻¹ = [[(1+β)u, γv], [γv, −(1−β)u]] − H0 I`, `S = √J`, at time t;
-    /// the bands of Example 1 are those of `−D² + Ũ` with this `−H0 I` (ERRATA 6).
+    /// the bands of Example 1 are those of `−D² + Ũ` with this `−H0 I` (erratum E6).
     pub fn utoptil(&self, t: f64) -> [[f64; 2]; 2] {
         let [_, u, v] = self.state(t);
         let (b, g) = (self.beta, self.gamma());
@@ -510,9 +510,9 @@ pub enum BandCase {
     B,
 }
 
-/// The bands of `L = −D² + Ũ` with Ũ of (Utoptil) (ERRATA 6) by the analysis of (Spectop):
+/// The bands of `L = −D² + Ũ` with Ũ of (Utoptil) (erratum E6) by the analysis of (Spectop):
 /// the multiplicity at real λ is twice the number of positive roots `z = ρ²` of
-/// `z² − (h + (δ + δ⁻¹)λ)z + λ² − R² = 0`, whose discriminant (ERRATA 4) is
+/// `z² − (h + (δ + δ⁻¹)λ)z + λ² − R² = 0`, whose discriminant (erratum E4) is
 /// `D(λ) = (δ − δ⁻¹)²λ² + 2h(δ + δ⁻¹)λ + h² + 4R²`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BandFormula {
@@ -583,7 +583,7 @@ impl BandFormula {
         (self.delta + 1.0 / self.delta) * self.r
     }
 
-    /// The discriminant `D(λ)` of (Spectop) in `z = ρ²` (ERRATA 4).
+    /// The discriminant `D(λ)` of (Spectop) in `z = ρ²` (erratum E4).
     pub fn discriminant(&self, lambda: f64) -> f64 {
         let (d, h, r) = (self.delta, self.h, self.r);
         (d - 1.0 / d).powi(2) * lambda * lambda
@@ -660,7 +660,7 @@ pub struct Top3dSet {
 }
 
 /// The four sets of the 3-D figure in the printed order. The second is printed with nine
-/// numbers, `(1,2,3; 1,2,10; 5,2,2)`, the `(u1, u2)` group missing (ERRATA 9): here
+/// numbers, `(1,2,3; 1,2,10; 5,2,2)`, the `(u1, u2)` group missing (erratum E9): here
 /// `u = (1, 2)` is assumed, as in the third and fourth sets, so it is
 /// `(1,2,3; 1,2; 1,2,10; 5,2,2)`. The figure uses increasing J, the text `J1 ≥ J2 ≥ J3`.
 pub const TOP3D_SETS: [Top3dSet; 4] = [
@@ -711,7 +711,7 @@ impl Top3dSet {
     }
 }
 
-/// The 3-D top of the figure number `n` = 1..=4 (see [`TOP3D_SETS`], ERRATA 9 for n = 2).
+/// The 3-D top of the figure number `n` = 1..=4 (see [`TOP3D_SETS`], erratum E9 for n = 2).
 ///
 /// # Errors
 /// [`ExactError::Parameter`] for n outside 1..=4.
@@ -795,7 +795,7 @@ fn build_3d(n: usize) -> Result<NamedSystem, ExactError> {
 ///   the paper's case B), state `v0 = 0`, `u0 = −sign(β)R`, `ω0 = √(H0 + |β|R)`;
 /// - `top2d-ic` (2dtop): parameters J1, J2, omega0, u0, v0 (a libration by default);
 /// - `top3d-1` … `top3d-4` (Bog2): the sets of the 3-D figure ([`TOP3D_SETS`]; the second
-///   with the assumed `u = (1, 2)`, ERRATA 9).
+///   with the assumed `u = (1, 2)`, erratum E9).
 pub fn problems() -> Vec<NamedProblem> {
     vec![
         NamedProblem {
@@ -822,7 +822,7 @@ pub fn problems() -> Vec<NamedProblem> {
         NamedProblem {
             name: "top3d-2",
             label: "(Bog2)",
-            summary: "3-D top, second set of the 3-D figure, printed without (u1,u2); u = (1,2) assumed (ERRATA 9): (1,2,3; 1,2; 1,2,10; 5,2,2)",
+            summary: "3-D top, second set of the 3-D figure, printed without (u1,u2); u = (1,2) assumed (erratum E9): (1,2,3; 1,2; 1,2,10; 5,2,2)",
             params: &[],
             build: |_| build_3d(2),
         },

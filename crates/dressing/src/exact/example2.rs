@@ -9,13 +9,13 @@
 //!
 //! - Case α = 0 ([`PseudoMathieuChain`]): `F = k₁I + k₂R(χ₁)`, `χ₁ = 2ϰk₁x + ω₁`, and (e1:u)
 //!   `U = F² − F' = k²I + 2βR(χ)`, `χ = 2γx + δ`. The family (A) `U = A R(2x)`:
-//!   (chareq) [`chareq`], its eigenvector [`eigenvector`] (with the fix of ERRATA 16 at
+//!   (chareq) [`chareq`], its eigenvector [`eigenvector`] (with the fix of erratum E16 at
 //!   `ρ = 0`), the Bloch solutions [`bloch_solution`], the bands [`bands`], their edges
 //!   [`edges`] and the closed gaps [`closed_gaps`]; the remark's change of variables
 //!   [`PseudoMathieuChain::remark_map`], [`PseudoMathieuChain::chain_curve`].
 //! - Case α ≠ 0 ([`OscillatorChain`]): `F = αxI + kR(χ₁)`, `χ₁ = γx² + ω₁`, `γ = α tan ω₀`,
 //!   (pot2); the ground states (`Aψ = 0`) from (phieq) ([`GroundStates`]), the raising
-//!   operator `ĀC` (ERRATA 8), the levels (disc) [`disc_levels`]; the data of the figure of
+//!   operator `ĀC` (erratum E8), the levels (disc) [`disc_levels`]; the data of the figure of
 //!   (phieq) solutions [`phieq_figure`].
 //! - [`problems`]: the named problems "pseudo-mathieu", "pseudo-mathieu-chain",
 //!   "exotic-oscillator", "oscillator-chain".
@@ -196,7 +196,7 @@ impl PseudoMathieuChain {
 
     /// The amplitude `A = 2k₂ cos ω₀` printed in the remark after the pseudo-Mathieu
     /// proposition. It equals [`PseudoMathieuChain::rescaled_amplitude`] only when
-    /// `k₁ sin²ω₀ = 1` (ERRATA 17).
+    /// `k₁ sin²ω₀ = 1` (erratum E17).
     pub fn remark_amplitude(&self) -> f64 {
         2.0 * self.k2 * self.omega0.cos()
     }
@@ -281,7 +281,7 @@ pub fn chareq_rho_squared(a: f64, lambda: f64) -> [Complex64; 2] {
 /// The eigenvector φ₀ of (mat) for `φ = e^{iρx}φ₀`, at a root (ρ, λ) of (chareq):
 /// the kernel of `[[ρ² + A − λ + 1, 2iρ], [−2iρ, ρ² − A − λ + 1]]`. The printed
 /// `φ₀ = (2iρ, λ − A − 1 − ρ²)` (from the first row) vanishes at ρ = 0, λ = 1 + A
-/// (ERRATA 16); there the second row's `(ρ² − λ + 1 − A, 2iρ)` is used. Of the two
+/// (erratum E16); there the second row's `(ρ² − λ + 1 − A, 2iρ)` is used. Of the two
 /// candidates the one with the larger norm is returned (both are kernel vectors at a root).
 pub fn eigenvector(a: f64, rho: Complex64, lambda: Complex64) -> [Complex64; 2] {
     let i2r = Complex64::i() * rho * 2.0;
@@ -330,7 +330,7 @@ pub fn multiplicity(a: f64, lambda: f64) -> usize {
 /// The bands of (A) on the whole line, from [`multiplicity`] (the last band has `hi = ∞`):
 /// for `0 < |A| < 2`: `[−A²/4, 1 − |A|]` (4), `[1 − |A|, 1 + |A|]` (2), `[1 + |A|, ∞)` (4);
 /// for `|A| ≥ 2`: `[1 − |A|, 1 + |A|]` (2), `[1 + |A|, ∞)` (4); for A = 0: `[0, ∞)` (4).
-/// As a set the spectrum has no open gap (ERRATA 16). Fails for non-finite A.
+/// As a set the spectrum has no open gap (erratum E16). Fails for non-finite A.
 pub fn bands(a: f64) -> Result<Vec<Band>, ExactError> {
     check_finite("A", a)?;
     let a = a.abs();
@@ -352,7 +352,7 @@ pub fn bands(a: f64) -> Result<Vec<Band>, ExactError> {
     })
 }
 
-/// The band edges of (A) with their kinds (ERRATA 16, not stated in the paper): at
+/// The band edges of (A) with their kinds (erratum E16, not stated in the paper): at
 /// `λ = 1 ± |A|` the root ρ = 0 of (chareq) gives the multiplier `−e^{iρπ} = −1`
 /// (antiperiodic edges); for `0 < |A| < 2` the bottom edge `λ = −A²/4` is where the two roots
 /// `z = ρ²` collide at `z = 1 − A²/4 > 0`, i.e. multipliers `−e^{±iπ√(1 − A²/4)}` collide on
@@ -378,7 +378,7 @@ pub fn edges(a: f64) -> Result<Vec<(f64, EdgeKind)>, ExactError> {
     })
 }
 
-/// The closed gaps of (A) with `1 ≤ n ≤ n_max` (ERRATA 16): at the integer ρ = n,
+/// The closed gaps of (A) with `1 ≤ n ≤ n_max` (erratum E16): at the integer ρ = n,
 /// `λ = n² + 1 ± √(4n² + A²)` (the roots in λ of (chareq) at ρ = n); the Bloch solutions
 /// `e^{±inx}Rᵀ(x)φ₀` have multiplier `−(−1)ⁿ` over the period π, so the gap is periodic for
 /// odd n and antiperiodic for even n. `multiplicity` is that of the band around it
@@ -525,7 +525,7 @@ impl OscillatorChain {
     }
 
     /// `CF + FC = 2cos ω₀ F + 2αx sin ω₀ Ω` (the kR part anticommutes with Ω): on a ground
-    /// state (ψ' = −Fψ) the raising operator `ĀC = −DC + FC` of ERRATA 8 acts as
+    /// state (ψ' = −Fψ) the raising operator `ĀC = −DC + FC` of erratum E8 acts as
     /// `ĀCψ = (CF + FC)ψ`.
     pub fn cf_plus_fc(&self, x: f64) -> Matrix2<f64> {
         let (s, c) = self.omega0.sin_cos();
@@ -602,7 +602,7 @@ impl GroundStates {
     }
 
     /// The raised state `ψ̃ = ĀCψ = −(Cψ)' + FCψ` of the ground state with `φ̃(0) = c`,
-    /// at level 2α (ERRATA 8: `L + 2α = C⁻¹AĀC`, so `L ĀC = ĀC (L + 2α)`), with ψ̃' and
+    /// at level 2α (erratum E8: `L + 2α = C⁻¹AĀC`, so `L ĀC = ĀC (L + 2α)`), with ψ̃' and
     /// ψ̃'' by the product rule (C is constant): `ψ̃ = −Cψ' + FCψ`,
     /// `ψ̃' = −Cψ'' + F'Cψ + FCψ'`, `ψ̃'' = −Cψ''' + F''Cψ + 2F'Cψ' + FCψ''`, the jet of ψ
     /// up to ψ''' taken from φ̃ with φ̃'' and φ̃''' from (phieq) and its derivative.

@@ -8,10 +8,10 @@
 //!   `g = √(−γ) k sn(x)/(1 − γ)`, `f = −γ(x − Ɛ(x))/(1 − γ)`,
 //!   `h = (x − Ɛ(x) − (1 + k²)(1 + γ)x/2)/(1 − γ)` (`Ɛ(x) = ∫₀ˣ dn²`, so that `k²∫sn² = x − Ɛ`),
 //!   the state (F, B) of (FB), the printed curve `R(λ, μ)` and the ψ₁ formula. Real for γ < 0
-//!   (ERRATA item 13); for γ > 0 the off-diagonal entries are imaginary.
+//!   (erratum E13); for γ > 0 the off-diagonal entries are imaginary.
 //! - [`Soliton`]: the printed "k = 1" soliton-like potential (real for γ > 0), its own (vxx)
 //!   solution `g = √γ sech x/(1 − γ)`, `V' = U/2` with the same C (so its (F, B) come from (FB)
-//!   too), the reducible curve and the two explicit ψ. By ERRATA item 13 it is the k → 0 limit
+//!   too), the reducible curve and the two explicit ψ. By erratum E13 it is the k → 0 limit
 //!   of `−U(ix + K + iK')` of (e3:u), conjugated by `diag(1, −1)`.
 //!
 //! Named problems (see [`problems`]): `"sn-potential"` and `"soliton"` build
@@ -231,7 +231,7 @@ pub struct SnPotential {
 
 impl SnPotential {
     /// The potential (e3:u) for modulus k ≥ 0 (any finite k; k = 1 gives the tanh kink) and
-    /// γ ≠ 0, ±1. Real for γ < 0 (ERRATA item 13).
+    /// γ ≠ 0, ±1. Real for γ < 0 (erratum E13).
     pub fn new(k: f64, gamma: f64) -> Result<Self, ExactError> {
         if !(k.is_finite() && k >= 0.0) {
             return Err(ExactError::Parameter {
@@ -495,7 +495,7 @@ pub struct Soliton {
 }
 
 impl Soliton {
-    /// The soliton-like potential for γ > 0, γ ≠ 1 (ERRATA item 13: γ < 0 makes √γ
+    /// The soliton-like potential for γ > 0, γ ≠ 1 (erratum E13: γ < 0 makes √γ
     /// imaginary).
     pub fn new(gamma: f64) -> Result<Self, ExactError> {
         check_gamma(gamma)?;
@@ -504,7 +504,7 @@ impl Soliton {
                 name: "gamma",
                 value: gamma,
                 reason: "the soliton-like potential of Example 3 is real only for γ > 0 \
-                         (ERRATA item 13)"
+                         (erratum E13)"
                     .to_string(),
             });
         }
@@ -700,7 +700,7 @@ const SN_PARAMS: &[Param] = &[
     Param {
         name: "gamma",
         default: -0.5,
-        doc: "γ of C⁻¹ = diag(1, γ); γ < 0 for a real potential (ERRATA 13), γ ≠ −1",
+        doc: "γ of C⁻¹ = diag(1, γ); γ < 0 for a real potential (erratum E13), γ ≠ −1",
     },
 ];
 
@@ -713,7 +713,7 @@ const SN_CHAIN_PARAMS: &[Param] = &[
     Param {
         name: "gamma",
         default: -0.5,
-        doc: "γ of C⁻¹ = diag(1, γ); γ < 0 for a real state (ERRATA 13), γ ≠ −1",
+        doc: "γ of C⁻¹ = diag(1, γ); γ < 0 for a real state (erratum E13), γ ≠ −1",
     },
     Param {
         name: "x0",
@@ -725,14 +725,14 @@ const SN_CHAIN_PARAMS: &[Param] = &[
 const SOLITON_PARAMS: &[Param] = &[Param {
     name: "gamma",
     default: 0.5,
-    doc: "γ > 0, γ ≠ 1, of C⁻¹ = diag(1, γ) (ERRATA 13)",
+    doc: "γ > 0, γ ≠ 1, of C⁻¹ = diag(1, γ) (erratum E13)",
 }];
 
 const SOLITON_CHAIN_PARAMS: &[Param] = &[
     Param {
         name: "gamma",
         default: 0.5,
-        doc: "γ > 0, γ ≠ 1, of C⁻¹ = diag(1, γ) (ERRATA 13)",
+        doc: "γ > 0, γ ≠ 1, of C⁻¹ = diag(1, γ) (erratum E13)",
     },
     Param {
         name: "x0",
@@ -748,7 +748,7 @@ fn real_sn(given: &BTreeMap<String, f64>, params: &[Param]) -> Result<SnPotentia
         return Err(ExactError::Parameter {
             name: "gamma",
             value: gamma,
-            reason: "(e3:u) is real only for γ < 0 (ERRATA item 13); use \"soliton\" for γ > 0"
+            reason: "(e3:u) is real only for γ < 0 (erratum E13); use \"soliton\" for γ > 0"
                 .to_string(),
         });
     }

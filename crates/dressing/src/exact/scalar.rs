@@ -3,7 +3,7 @@
 //!
 //! With `C = cI`, (fbtop) reads `2cF' = 2αcI`, so `F' = αI`, `F = αxI + F₀`; then
 //! `B' = [B, F] = [B, F₀]` gives `B(x) = e^{−F₀x} B₀ e^{F₀x}`, and the potential is
-//! `U = F² − F' + B = (αx + F₀)² − αI + e^{−F₀x}B₀e^{F₀x}` (ERRATA item 3 for the sign of F').
+//! `U = F² − F' + B = (αx + F₀)² − αI + e^{−F₀x}B₀e^{F₀x}` (erratum E3 for the sign of F').
 //!
 //! **Reducibility.** If `F₀ = diag(f₁, f₂)` and `B₀ = diag(β₁, β₂)` (the case `[F₀, B₀] = 0`
 //! after a constant conjugation, which (fbtop) allows for `C = cI`), B is constant and
@@ -117,7 +117,7 @@ impl ScalarCase {
     }
 
     /// The potential `U = F² − F' + B = (αx + F₀)² − αI + B(x)` at x ((ufb), (Nov2) with
-    /// ERRATA item 3).
+    /// erratum E3).
     pub fn potential(&self, x: f64) -> CMat {
         let s = self.state(x);
         let d = self.dim();

@@ -2,7 +2,7 @@
 //! integrals `K`, `E`, for real argument `u` and **any** real parameter `m = k²`.
 //!
 //! These are the functions of the paper's explicit solutions: the angular velocity of the
-//! 2-D top, (omega) `ω(t) = A dn(At − t₀, k)` (for librations `k² > 1`, ERRATA item 5:
+//! 2-D top, (omega) `ω(t) = A dn(At − t₀, k)` (for librations `k² > 1`, erratum E5:
 //! `dn(z | m) = cn(√m z | 1/m)`, which is exactly how [`jacobi`] evaluates `m > 1`), and the
 //! potential (e3:u) of Example 3 built on `s = sn(x, k)`.
 //!
@@ -94,7 +94,7 @@ impl Jacobi {
 ///
 /// Domain: `m ≤ 1` (any negative `m`); `K(1) = +∞`. Returns NaN for `m > 1` or NaN `m`.
 /// For the real quarter period at any `m` see [`quarter_period`]. In (omega) the rotation
-/// period of the 2-D top is `2K(k²)/A` (ERRATA item 5).
+/// period of the 2-D top is `2K(k²)/A` (erratum E5).
 pub fn ellip_k(m: f64) -> f64 {
     ellip::ellipk(m).unwrap_or(f64::NAN)
 }
@@ -114,7 +114,7 @@ pub fn ellip_e(m: f64) -> f64 {
 /// `T = K(m)` for `m < 1` (including `m < 0`, where `K(m) = K(μ)/√(1 − m)`, `μ = −m/(1 − m)`,
 /// DLMF §19.7(ii)), `T = K(1/m)/√m` for `m > 1` (from the reciprocal-modulus transformation
 /// of the functions, DLMF §22.17(i); the libration period `4K(κ²)/√(2|β|R)` of
-/// ERRATA item 5 is `4T` in the original time scale), `+∞` at `m = 1`, NaN for NaN `m`.
+/// erratum E5 is `4T` in the original time scale), `+∞` at `m = 1`, NaN for NaN `m`.
 /// Uses [`ellip_k`].
 pub fn quarter_period(m: f64) -> f64 {
     if m > 1.0 {

@@ -4,12 +4,12 @@
 //! - [`jacobi`](mod@jacobi): Jacobi elliptic functions `sn`, `cn`, `dn`, `am` for real argument and any
 //!   real parameter `m = k²`, and the complete integrals `K`, `E` — the angular velocity
 //!   (omega) `ω = A dn(At − t₀, k)` of the 2-D top (Example 1; librations through
-//!   `dn(z | m) = cn(√m z | 1/m)`, ERRATA item 5) and the potential (e3:u) of Example 3.
+//!   `dn(z | m) = cn(√m z | 1/m)`, erratum E5) and the potential (e3:u) of Example 3.
 //! - [`hermite`]: normalised Hermite functions `ψₙ`, the basis for Hermite–Galerkin
 //!   eigenvalue computations of the oscillators (pot2), spectrum (disc).
 //! - [`weber`]: the solutions of (phieq) `φ'' − 2iγxφ' − k²φ = 0` (Weber / parabolic
-//!   cylinder functions), their limits at `|x| → ∞` (ERRATA item 12) and the `r, w` invariant
-//!   of ERRATA item 11.
+//!   cylinder functions), their limits at `|x| → ∞` (erratum E12) and the `r, w` invariant
+//!   of erratum E11.
 //!
 //! - [`weierstrass`]: ℘ for real invariants through the Jacobi functions, and the solution of
 //!   `y'² = f(y)` for a quartic f (the elliptic solutions of Theorem 3 with α = 0).

@@ -18,7 +18,7 @@
 //!
 //! and every solution is `φ = φ(0)·e + φ'(0)·o`.
 //!
-//! # Behaviour at large |x| (ERRATA item 12)
+//! # Behaviour at large |x| (erratum E12)
 //!
 //! Substituting the two formal series (derived here directly from (phieq))
 //!
@@ -93,7 +93,7 @@ pub struct PhiBasis {
 /// φ(x) = a± |x|^ν (1 + O(x⁻²)) + b± e^{iγx²} |x|^{−ν−1} (1 + O(x⁻²)),   x → ±∞,
 /// ```
 ///
-/// `ν = ik²/(2γ)`, `|x|^ν = e^{ν ln|x|}`. Hence `|φ(x)| → |a±|` (ERRATA item 12) and
+/// `ν = ik²/(2γ)`, `|x|^ν = e^{ν ln|x|}`. Hence `|φ(x)| → |a±|` (erratum E12) and
 /// `|φ'(x)| − 2|γ||b±| → 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PhiAsymptotics {
@@ -107,7 +107,7 @@ pub struct PhiAsymptotics {
     pub b_minus: Complex64,
 }
 
-/// The quantities of ERRATA item 11 for a solution of (phieq) at one point (`k ≠ 0`):
+/// The quantities of erratum E11 for a solution of (phieq) at one point (`k ≠ 0`):
 /// `r = (|φ|² + |φ'|²/k²)/2`, `w = i(φφ̄' − φ'φ̄)`, `r' = 2 Re(φ̄φ')` and the conserved
 /// `I = r'² + w² − 4k²r²` (the system `w' = 2γxr'`, `r'' + 2γxw − 4k²r = 0`).
 ///
@@ -586,7 +586,7 @@ impl PhiEq {
 
     /// Initial data `(φ(0), φ'(0))`, of unit Euclidean norm, of the solution that decays
     /// like `1/|x|` as `x → +∞` (`plus = true`) or `x → −∞` (`plus = false`): the one with
-    /// `a± = 0` (ERRATA item 12). It is unique up to a factor, and it does not decay at the
+    /// `a± = 0` (erratum E12). It is unique up to a factor, and it does not decay at the
     /// other end (its `a∓ = ∓2a_e a_o/‖·‖ ≠ 0`). `None` for `γ = 0`.
     pub fn decaying_data(&self, plus: bool) -> Option<(Complex64, Complex64)> {
         let a1 = self.asymptotics(c(1.0, 0.0), c(0.0, 0.0))?.a_plus; // a of e

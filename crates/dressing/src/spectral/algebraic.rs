@@ -21,7 +21,7 @@
 //! `r(0; λ) = det(λ − P) = 0`: λ is an eigenvalue of P and μ = 0 is on the curve) or where two
 //! real roots collide (`Disc_z r(·; λ) = 0`, a polynomial of degree ≤ d(d − 1) in λ); a
 //! collision of two *positive* roots is a resonance-type edge, like λ0 of Example 1, case B
-//! (ERRATA item 6: four Floquet multipliers collide pairwise on the unit circle). All edges lie
+//! (erratum E6: four Floquet multipliers collide pairwise on the unit circle). All edges lie
 //! in `[λ_low, max spec P]`, `λ_low = −‖P‖ − ‖M‖²/(4 min J_k²)`: below λ_low, H(y) is negative
 //! definite for every real y, so the spectrum starts above it; above max spec P the
 //! multiplicity is 2d.
@@ -40,12 +40,12 @@
 //!
 //! Candidates where the multiplicity does not change (collisions of negative roots, crossings,
 //! tangencies) are kept as critical values that are not edges. J need not be ordered (the
-//! paper's section assumes `J_1 ≥ … ≥ J_d`, its 3-D figure uses increasing J, ERRATA item 9).
+//! paper's section assumes `J_1 ≥ … ≥ J_d`, its 3-D figure uses increasing J, erratum E9).
 //!
 //! **Convention for λ.** The λ here is the spectral parameter of `L = −D² + Ω² − Ω' + P`
 //! (schbog), with no shift. In Example 1, `Ω² = −ω² I = −(H0 − βu) I`: that is where the
 //! `−H0 I` of (Utop) and (Utoptil) comes from, so the λ of (spectop) and of (Spectop) is the λ
-//! of `L = −D² + Ũ` with Ũ exactly as printed, `−H0 I` included (ERRATA item 6).
+//! of `L = −D² + Ũ` with Ũ exactly as printed, `−H0 I` included (erratum E6).
 //!
 //! The misprints involved are items E4, E6 and E9 of docs/errata.md.
 
@@ -404,7 +404,7 @@ impl AlgebraicSpectrum {
     /// constant `[1]` for d = 1), by a DFT on a circle of radius the λ-scale, with the top
     /// coefficient exact; each coefficient carries an absolute error of about ε times the
     /// largest value on that circle over radius^k. For Example 1 it is `(J_1J_2)²` times the
-    /// quadratic of ERRATA item 4, `(δ − δ⁻¹)²λ² + 2h(δ + δ⁻¹)λ + h² + 4R²`. (The edges are
+    /// quadratic of erratum E4, `(δ − δ⁻¹)²λ² + 2h(δ + δ⁻¹)λ + h² + 4R²`. (The edges are
     /// found from a piecewise Chebyshev form instead, see the module documentation.)
     pub fn discriminant(&self) -> &[f64] {
         &self.disc

@@ -116,7 +116,7 @@ pub struct SolutionPotential {
     period: Option<f64>,
     real: bool,
     /// Largest relative asymmetry ‖Ũ − Ũᵀ‖/‖Ũ‖ seen on a check grid (for the top, of
-    /// S U S⁻¹: round-off by the identity in the proof of Theorem 4, ERRATA item 2; for the
+    /// S U S⁻¹: round-off by the identity in the proof of Theorem 4, erratum E2; for the
     /// chain, of U itself).
     pub asymmetry: f64,
 }
