@@ -919,3 +919,39 @@ fn expm_accuracy() {
         assert!(inv < 1e-14 * growth.max(1.0), "{inv} vs growth {growth}");
     }
 }
+
+/// The dense-output stages are computed only for the steps whose dense output is used: a run
+/// whose observer looks at step ends only costs 12 right-hand sides per accepted step (11
+/// stages and the FSAL one; plus the first step's and rejected steps' 11), one that evaluates
+/// every step 15; both take the same steps to the same end state, bit for bit.
+#[test]
+fn dense_output_stages_only_when_used() {
+    let run = |dense: bool| {
+        let mut sys = from_fn(2, |_x, y: &[f64], dy: &mut [f64]| {
+            dy[0] = y[1];
+            dy[1] = -y[0] - 0.1 * y[0] * y[0] * y[0];
+        });
+        let mut out = vec![0.0; 2];
+        let mut ode = Dop853::new(Dop853Options {
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..Dop853Options::default()
+        });
+        ode.solve(&mut sys, 0.0, &[1.0, 0.0], 50.0, &mut [], |st| {
+            if dense {
+                st.eval(0.5 * (st.x_old() + st.x_new()), &mut out);
+            }
+            Control::Continue
+        })
+        .unwrap()
+    };
+    let (lazy, eager) = (run(false), run(true));
+    assert_eq!(lazy.y, eager.y);
+    assert_eq!(lazy.stats.n_accepted, eager.stats.n_accepted);
+    assert_eq!(lazy.stats.n_rejected, eager.stats.n_rejected);
+    let steps = lazy.stats.n_accepted + lazy.stats.n_rejected;
+    // hinit costs 1 (plus the initial f(x0, y0)), every attempt 11, every accepted step 1
+    let base = 2 + 11 * steps + lazy.stats.n_accepted;
+    assert_eq!(lazy.stats.n_rhs, base);
+    assert_eq!(eager.stats.n_rhs, base + 3 * eager.stats.n_accepted);
+}

@@ -11,7 +11,11 @@
 //! - step size: `h_new = h / clamp(err^(1/8) / 0.9, 1/6, 1/0.333)`, no growth right
 //!   after a rejection, `|h| ≤ h_max`;
 //! - initial step: Hairer's `hinit` (an explicit Euler trial step);
-//! - dense output: `contd8`, the continuous extension of order 7 using three extra stages.
+//! - dense output: `contd8`, the continuous extension of order 7 using three extra stages,
+//!   computed only for the steps whose dense output is asked for (an evaluation by the
+//!   observer, an event crossing, a copy kept in a [`DenseSolution`]), as `dop853.f` computes
+//!   them only where an output point falls: a run that only looks at step ends costs 12
+//!   right-hand sides per accepted step instead of 15.
 //!
 //! Stiffness detection is not implemented. A trial step that produces non-finite values is
 //! rejected and retried with a ten times smaller step; if that leads to an underflowing
@@ -116,8 +120,18 @@ enum Mode {
 }
 
 /// What the step post-processing decided.
+/// What follows an accepted step.
+enum Next {
+    /// Go on from this `x`.
+    Go(f64),
+    /// The run ends here.
+    Done(StopReason, f64),
+}
+
 enum StepEnd {
     Continue,
+    /// The dense output asked for at this step was not finite.
+    NonFinite(f64),
     /// Stop at this `x`; the state is in `Dop853::y_evt`.
     Stop(StopReason, f64),
 }
@@ -270,17 +284,23 @@ impl Dop853 {
                         return Err(OdeError::StepSizeUnderflow { x, h });
                     }
                     if !self.stages(sys, x, h, x_new, &mut stats)
-                        || !self.finish_step(sys, x, h, x_new, &mut stats)
+                        || !self.finish_step(sys, x_new, &mut stats)
                     {
                         return Err(OdeError::NonFinite { x });
                     }
-                    stats.n_accepted += 1;
-                    let end = self.after_step(x, h, x_new, events, &mut observer, &mut hits);
-                    x = self.advance(x_new);
-                    if let StepEnd::Stop(reason, xs) = end {
-                        return Ok(self.outcome(xs, stats, reason, hits));
+                    match self.accept(
+                        sys,
+                        x,
+                        h,
+                        x_new,
+                        events,
+                        &mut observer,
+                        &mut hits,
+                        &mut stats,
+                    )? {
+                        Next::Done(reason, xs) => return Ok(self.outcome(xs, stats, reason, hits)),
+                        Next::Go(xn) => x = xn,
                     }
-                    self.check_blowup(x)?;
                 }
                 Ok(self.outcome(x, stats, StopReason::Reached, hits))
             }
@@ -337,7 +357,7 @@ impl Dop853 {
                     }
                     let fac11 = err.powf(EXPO1);
                     if err <= 1.0 {
-                        if !self.finish_step(sys, x, h, x_new, &mut stats) {
+                        if !self.finish_step(sys, x_new, &mut stats) {
                             nonfinite = true;
                             reject = true;
                             stats.n_rejected += 1;
@@ -345,13 +365,21 @@ impl Dop853 {
                             continue;
                         }
                         nonfinite = false;
-                        stats.n_accepted += 1;
-                        let end = self.after_step(x, h, x_new, events, &mut observer, &mut hits);
-                        x = self.advance(x_new);
-                        if let StepEnd::Stop(reason, xs) = end {
-                            return Ok(self.outcome(xs, stats, reason, hits));
+                        match self.accept(
+                            sys,
+                            x,
+                            h,
+                            x_new,
+                            events,
+                            &mut observer,
+                            &mut hits,
+                            &mut stats,
+                        )? {
+                            Next::Done(reason, xs) => {
+                                return Ok(self.outcome(xs, stats, reason, hits))
+                            }
+                            Next::Go(xn) => x = xn,
                         }
-                        self.check_blowup(x)?;
                         if last {
                             return Ok(self.outcome(x, stats, StopReason::Reached, hits));
                         }
@@ -368,6 +396,32 @@ impl Dop853 {
                         stats.n_rejected += 1;
                     }
                 }
+            }
+        }
+    }
+
+    /// An accepted step: events, the observer, the move to `x_new` and the blow-up check.
+    #[allow(clippy::too_many_arguments)]
+    fn accept<S: OdeSystem, O: FnMut(&DenseStep) -> Control>(
+        &mut self,
+        sys: &mut S,
+        x: f64,
+        h: f64,
+        x_new: f64,
+        events: &mut [Event],
+        observer: &mut O,
+        hits: &mut Vec<EventHit>,
+        stats: &mut Stats,
+    ) -> Result<Next, OdeError> {
+        stats.n_accepted += 1;
+        let end = self.after_step(sys, x, h, x_new, events, observer, hits, stats);
+        let x = self.advance(x_new);
+        match end {
+            StepEnd::Stop(reason, xs) => Ok(Next::Done(reason, xs)),
+            StepEnd::NonFinite(xs) => Err(OdeError::NonFinite { x: xs }),
+            StepEnd::Continue => {
+                self.check_blowup(x)?;
+                Ok(Next::Go(x))
             }
         }
     }
@@ -422,16 +476,7 @@ impl Dop853 {
 
     /// Computes stage `s` from stages `0..s`.
     fn stage<S: OdeSystem>(&mut self, sys: &mut S, s: usize, x: f64, h: f64, x_new: f64) {
-        let n = self.n;
-        for i in 0..n {
-            let mut acc = 0.0;
-            for &(j, a) in A[s] {
-                acc += a * self.k[j * n + i];
-            }
-            self.y_stage[i] = self.y[i] + h * acc;
-        }
-        let xs = if C[s] == 1.0 { x_new } else { x + C[s] * h };
-        sys.rhs(xs, &self.y_stage, &mut self.k[s * n..(s + 1) * n]);
+        stage_into(sys, &mut self.k, &self.y, &mut self.y_stage, s, x, h, x_new);
     }
 
     /// Stages 1..=11 and `y_new`; returns whether `y_new` is finite.
@@ -492,66 +537,63 @@ impl Dop853 {
         h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt()
     }
 
-    /// For an accepted step: the FSAL stage, the three dense-output stages and the
-    /// dense-output coefficients. Returns whether everything is finite.
-    fn finish_step<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        x: f64,
-        h: f64,
-        x_new: f64,
-        stats: &mut Stats,
-    ) -> bool {
+    /// For an accepted step: the FSAL stage `f(x_new, y_new)`. Returns whether it is finite.
+    /// The dense-output stages are left to [`DenseWork`], on demand.
+    fn finish_step<S: OdeSystem>(&mut self, sys: &mut S, x_new: f64, stats: &mut Stats) -> bool {
         let n = self.n;
         sys.rhs(x_new, &self.y_new, &mut self.k[FSAL * n..(FSAL + 1) * n]);
         stats.n_rhs += 1;
-        if !all_finite(&self.k[FSAL * n..(FSAL + 1) * n]) {
-            return false;
-        }
-        for s in FSAL + 1..N_STAGES {
-            self.stage(sys, s, x, h, x_new);
-        }
-        stats.n_rhs += N_STAGES - FSAL - 1;
-        if !all_finite(&self.k[(FSAL + 1) * n..]) {
-            return false;
-        }
-        for i in 0..n {
-            let y0 = self.y[i];
-            let ydiff = self.y_new[i] - y0;
-            let bspl = h * self.k[i] - ydiff;
-            self.cont[i] = y0;
-            self.cont[n + i] = ydiff;
-            self.cont[2 * n + i] = bspl;
-            self.cont[3 * n + i] = ydiff - h * self.k[FSAL * n + i] - bspl;
-            for (r, row) in D.iter().enumerate() {
-                let mut acc = 0.0;
-                for (&s, &d) in D_STAGES.iter().zip(row.iter()) {
-                    acc += d * self.k[s * n + i];
-                }
-                self.cont[(4 + r) * n + i] = h * acc;
-            }
-        }
-        all_finite(&self.cont)
+        all_finite(&self.k[FSAL * n..(FSAL + 1) * n])
     }
 
-    /// Event location and the observer call for an accepted step `x → x_new`.
-    fn after_step<O: FnMut(&DenseStep) -> Control>(
+    /// Event location and the observer call for an accepted step `x → x_new`; the dense
+    /// output is computed only if an event crossing or the observer asks for it.
+    #[allow(clippy::too_many_arguments)]
+    fn after_step<S: OdeSystem, O: FnMut(&DenseStep) -> Control>(
         &mut self,
+        sys: &mut S,
         x: f64,
         h: f64,
         x_new: f64,
         events: &mut [Event],
         observer: &mut O,
         hits: &mut Vec<EventHit>,
+        stats: &mut Stats,
     ) -> StepEnd {
         let n = self.n;
-        self.found.clear();
+        let Dop853 {
+            k,
+            y,
+            y_new,
+            y_stage,
+            cont,
+            y_evt,
+            g_old,
+            g_new,
+            found,
+            ..
+        } = self;
+        let work = std::cell::RefCell::new(DenseWork {
+            sys,
+            k,
+            y,
+            y_new,
+            y_stage,
+            cont,
+            x,
+            h,
+            x_new,
+            n,
+            state: DenseState::Pending,
+            n_rhs: 0,
+        });
+        found.clear();
         for (e, ev) in events.iter_mut().enumerate() {
-            let g_new = (ev.g)(x_new, &self.y_new);
-            self.g_new[e] = g_new;
-            let g_old = self.g_old[e];
-            let rising = g_old < 0.0 && g_new >= 0.0;
-            let falling = g_old > 0.0 && g_new <= 0.0;
+            let gn = (ev.g)(x_new, y_new);
+            g_new[e] = gn;
+            let go = g_old[e];
+            let rising = go < 0.0 && gn >= 0.0;
+            let falling = go > 0.0 && gn <= 0.0;
             let crossing = match ev.direction {
                 Direction::Rising => rising,
                 Direction::Falling => falling,
@@ -560,41 +602,41 @@ impl Dop853 {
             if !crossing {
                 continue;
             }
-            let root = if g_new == 0.0 {
+            let root = if gn == 0.0 {
                 x_new
             } else {
-                let cont = &self.cont;
-                let y_evt = &mut self.y_evt;
+                let mut w = work.borrow_mut();
+                let c = w.coefficients();
                 let g = &mut ev.g;
                 brent_root(
                     |xx| {
-                        eval_cont(cont, n, x, h, xx, y_evt);
+                        eval_cont(c, n, x, h, xx, y_evt);
                         g(xx, y_evt)
                     },
                     x,
                     x_new,
-                    g_old,
-                    g_new,
+                    go,
+                    gn,
                     f64::EPSILON * h.abs(),
                 )
             };
-            self.found.push((root, e));
+            found.push((root, e));
         }
         // Hits in integration order (stable: ties keep the event order).
         let dir = h.signum();
-        self.found
-            .sort_by(|a, b| ((a.0 - x) * dir).total_cmp(&((b.0 - x) * dir)));
+        found.sort_by(|a, b| ((a.0 - x) * dir).total_cmp(&((b.0 - x) * dir)));
         let mut stop: Option<(usize, f64)> = None;
-        for &(xr, e) in &self.found {
+        for &(xr, e) in found.iter() {
             if xr == x_new {
-                self.y_evt.copy_from_slice(&self.y_new);
+                y_evt.copy_from_slice(y_new);
             } else {
-                eval_cont(&self.cont, n, x, h, xr, &mut self.y_evt);
+                let mut w = work.borrow_mut();
+                eval_cont(w.coefficients(), n, x, h, xr, y_evt);
             }
             hits.push(EventHit {
                 index: e,
                 x: xr,
-                y: self.y_evt.clone(),
+                y: y_evt.clone(),
             });
             if events[e].terminal {
                 stop = Some((e, xr));
@@ -602,22 +644,27 @@ impl Dop853 {
             }
         }
         let (x_stop, y_stop) = match stop {
-            Some((_, xr)) => (xr, &self.y_evt[..]),
-            None => (x_new, &self.y_new[..]),
+            Some((_, xr)) => (xr, &y_evt[..]),
+            None => (x_new, &y_new[..]),
         };
         let step = DenseStep {
             x_old: x,
             h,
             x_new: x_stop,
             y_new: y_stop,
-            cont: &self.cont,
+            cont: Coefficients::Lazy(&work),
         };
         let control = observer(&step);
+        let w = work.into_inner();
+        stats.n_rhs += w.n_rhs;
+        if w.state == DenseState::NonFinite {
+            return StepEnd::NonFinite(x);
+        }
         if let Some((e, xr)) = stop {
             return StepEnd::Stop(StopReason::Event(e), xr);
         }
         if control == Control::Stop {
-            self.y_evt.copy_from_slice(&self.y_new);
+            y_evt.copy_from_slice(y_new);
             return StepEnd::Stop(StopReason::Observer, x_new);
         }
         StepEnd::Continue
@@ -680,6 +727,140 @@ impl Dop853 {
             h
         } else {
             1e-6_f64.min(h_max)
+        }
+    }
+}
+
+/// Stage `s` of the step `x → x + h` from stages `0..s`: `k_s = f(x + c_s h, y + h Σ a_sj k_j)`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn stage_into<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    k: &mut [f64],
+    y: &[f64],
+    y_stage: &mut [f64],
+    s: usize,
+    x: f64,
+    h: f64,
+    x_new: f64,
+) {
+    let n = y.len();
+    for i in 0..n {
+        let mut acc = 0.0;
+        for &(j, a) in A[s] {
+            acc += a * k[j * n + i];
+        }
+        y_stage[i] = y[i] + h * acc;
+    }
+    let xs = if C[s] == 1.0 { x_new } else { x + C[s] * h };
+    sys.rhs(xs, y_stage, &mut k[s * n..(s + 1) * n]);
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum DenseState {
+    Pending,
+    Ready,
+    NonFinite,
+}
+
+/// The dense output of one accepted step, computed on first use: the three extra stages
+/// and the `contd8` coefficients.
+struct DenseWork<'a> {
+    sys: &'a mut dyn OdeSystem,
+    k: &'a mut [f64],
+    y: &'a [f64],
+    y_new: &'a [f64],
+    y_stage: &'a mut [f64],
+    cont: &'a mut [f64],
+    x: f64,
+    h: f64,
+    x_new: f64,
+    n: usize,
+    state: DenseState,
+    n_rhs: usize,
+}
+
+impl DenseWork<'_> {
+    /// The coefficients, computing them the first time.
+    fn coefficients(&mut self) -> &[f64] {
+        if self.state == DenseState::Pending {
+            let (n, x, h, x_new) = (self.n, self.x, self.h, self.x_new);
+            for s in FSAL + 1..N_STAGES {
+                stage_into(&mut *self.sys, self.k, self.y, self.y_stage, s, x, h, x_new);
+            }
+            self.n_rhs += N_STAGES - FSAL - 1;
+            let (k, cont) = (&*self.k, &mut *self.cont);
+            for i in 0..n {
+                let y0 = self.y[i];
+                let ydiff = self.y_new[i] - y0;
+                let bspl = h * k[i] - ydiff;
+                cont[i] = y0;
+                cont[n + i] = ydiff;
+                cont[2 * n + i] = bspl;
+                cont[3 * n + i] = ydiff - h * k[FSAL * n + i] - bspl;
+                for (r, row) in D.iter().enumerate() {
+                    let mut acc = 0.0;
+                    for (&s, &d) in D_STAGES.iter().zip(row.iter()) {
+                        acc += d * k[s * n + i];
+                    }
+                    cont[(4 + r) * n + i] = h * acc;
+                }
+            }
+            self.state = if all_finite(&k[(FSAL + 1) * n..]) && all_finite(cont) {
+                DenseState::Ready
+            } else {
+                DenseState::NonFinite
+            };
+        }
+        self.cont
+    }
+}
+
+/// The dense coefficients of a step computed on demand (the observer's view of a
+/// [`DenseWork`]; a trait object so that a [`DenseStep`] does not carry its lifetimes).
+trait LazyCoefficients {
+    fn with_coefficients(&self, f: &mut dyn FnMut(&[f64]));
+}
+
+impl LazyCoefficients for std::cell::RefCell<DenseWork<'_>> {
+    fn with_coefficients(&self, f: &mut dyn FnMut(&[f64])) {
+        let mut w = self.borrow_mut();
+        f(w.coefficients());
+    }
+}
+
+/// Where a [`DenseStep`] takes its coefficients from.
+#[derive(Clone, Copy)]
+enum Coefficients<'a> {
+    /// Computed already (an owned copy).
+    Ready(&'a [f64]),
+    /// Computed on first use during the observer call.
+    Lazy(&'a dyn LazyCoefficients),
+}
+
+impl std::fmt::Debug for Coefficients<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Coefficients::Ready(c) => f.debug_tuple("Ready").field(c).finish(),
+            Coefficients::Lazy(_) => f.write_str("Lazy"),
+        }
+    }
+}
+
+impl Coefficients<'_> {
+    fn with<R>(&self, f: impl FnOnce(&[f64]) -> R) -> R {
+        match self {
+            Coefficients::Ready(c) => f(c),
+            Coefficients::Lazy(l) => {
+                let mut f = Some(f);
+                let mut out = None;
+                l.with_coefficients(&mut |c| {
+                    if let Some(g) = f.take() {
+                        out = Some(g(c));
+                    }
+                });
+                out.expect("with_coefficients calls its closure exactly once")
+            }
         }
     }
 }
@@ -797,7 +978,7 @@ pub struct DenseStep<'a> {
     h: f64,
     x_new: f64,
     y_new: &'a [f64],
-    cont: &'a [f64],
+    cont: Coefficients<'a>,
 }
 
 impl DenseStep<'_> {
@@ -824,7 +1005,9 @@ impl DenseStep<'_> {
     /// Writes the interpolated state at `x` into `out` (the first `min(out.len(), dim)`
     /// components).
     pub fn eval(&self, x: f64, out: &mut [f64]) {
-        eval_cont(self.cont, self.y_new.len(), self.x_old, self.h, x, out);
+        let n = self.y_new.len();
+        self.cont
+            .with(|c| eval_cont(c, n, self.x_old, self.h, x, out));
     }
     /// Component `i` of the interpolated state at `x` (NaN if `i >= dim`).
     pub fn eval_component(&self, i: usize, x: f64) -> f64 {
@@ -833,7 +1016,7 @@ impl DenseStep<'_> {
             return f64::NAN;
         }
         let s = (x - self.x_old) / self.h;
-        eval_cont_component(self.cont, n, s, 1.0 - s, i)
+        self.cont.with(|c| eval_cont_component(c, n, s, 1.0 - s, i))
     }
     /// An owned copy, to keep after the observer returns.
     pub fn to_owned(&self) -> OwnedDenseStep {
@@ -842,7 +1025,7 @@ impl DenseStep<'_> {
             h: self.h,
             x_new: self.x_new,
             y_new: self.y_new.to_vec(),
-            cont: self.cont.to_vec(),
+            cont: self.cont.with(|c| c.to_vec()),
         }
     }
 }
@@ -865,7 +1048,7 @@ impl OwnedDenseStep {
             h: self.h,
             x_new: self.x_new,
             y_new: &self.y_new,
-            cont: &self.cont,
+            cont: Coefficients::Ready(&self.cont),
         }
     }
     /// Start of the step.
@@ -918,7 +1101,7 @@ impl DenseSolution {
     /// or not starting exactly where the last step ended.
     pub fn try_push(&mut self, s: &DenseStep) -> Result<(), OdeError> {
         let n = s.dim();
-        if n == 0 || s.cont.len() != N_CONT * n {
+        if n == 0 || s.cont.with(|c| c.len()) != N_CONT * n {
             return Err(OdeError::InvalidOption(
                 "the dense step is empty".to_string(),
             ));
@@ -946,7 +1129,7 @@ impl DenseSolution {
         self.x_old.push(s.x_old);
         self.h.push(s.h);
         self.x_new.push(s.x_new);
-        self.cont.extend_from_slice(s.cont);
+        s.cont.with(|c| self.cont.extend_from_slice(c));
         Ok(())
     }
 
