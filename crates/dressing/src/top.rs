@@ -419,6 +419,79 @@ fn unpack_coords(d: usize, y: &[f64], omega: &mut RMat, p: &mut RMat) {
     }
 }
 
+/// (Bog2) for a fixed small d on stack arrays (no heap, loops the compiler unrolls): the same
+/// formulas as the general path, so the two agree to rounding (tested).
+#[inline]
+#[allow(clippy::needless_range_loop)] // index loops over fixed D, unrolled by the compiler
+fn rhs_fixed<const D: usize>(j: &[f64], with_frame: bool, y: &[f64], dy: &mut [f64]) {
+    let mut jj = [0.0; D];
+    jj.copy_from_slice(&j[..D]);
+    let mut om = [[0.0; D]; D];
+    let mut p = [[0.0; D]; D];
+    let mut n = 0;
+    for i in 0..D {
+        for k in i + 1..D {
+            om[i][k] = y[n];
+            om[k][i] = -y[n];
+            n += 1;
+        }
+    }
+    for i in 0..D {
+        for k in i..D {
+            p[i][k] = y[n];
+            p[k][i] = y[n];
+            n += 1;
+        }
+    }
+    let mut m = [[0.0; D]; D];
+    for i in 0..D {
+        for k in 0..D {
+            m[i][k] = (jj[i] + jj[k]) * om[i][k];
+        }
+    }
+    let mut n = 0;
+    for i in 0..D {
+        for k in i + 1..D {
+            // (MΩ − ΩM)_ik − P_ik (J_k − J_i)
+            let mut dm = 0.0;
+            for l in 0..D {
+                dm += m[i][l] * om[l][k];
+            }
+            for l in 0..D {
+                dm -= om[i][l] * m[l][k];
+            }
+            let dmik = dm - p[i][k] * (jj[k] - jj[i]);
+            dy[n] = dmik / (jj[i] + jj[k]);
+            n += 1;
+        }
+    }
+    for i in 0..D {
+        for k in i..D {
+            let mut dp = 0.0;
+            for l in 0..D {
+                dp += p[i][l] * om[l][k];
+            }
+            for l in 0..D {
+                dp -= om[i][l] * p[l][k];
+            }
+            dy[n] = dp;
+            n += 1;
+        }
+    }
+    if with_frame {
+        let off = n;
+        for i in 0..D {
+            for k in 0..D {
+                let mut dg = 0.0;
+                for l in 0..D {
+                    dg += y[off + i * D + l] * om[l][k];
+                }
+                dy[off + i * D + k] = dg;
+            }
+        }
+    }
+}
+
 impl OdeSystem for Top {
     fn dim(&self) -> usize {
         self.packed_len()
@@ -426,6 +499,12 @@ impl OdeSystem for Top {
 
     fn rhs(&mut self, _x: f64, y: &[f64], dy: &mut [f64]) {
         let d = self.j.len();
+        match d {
+            2 => return rhs_fixed::<2>(&self.j, self.with_frame, y, dy),
+            3 => return rhs_fixed::<3>(&self.j, self.with_frame, y, dy),
+            4 => return rhs_fixed::<4>(&self.j, self.with_frame, y, dy),
+            _ => {}
+        }
         unpack_coords(d, y, &mut self.omega, &mut self.p);
         for i in 0..d {
             for k in 0..d {

@@ -269,3 +269,42 @@ fn top_input_checks() {
     s.p = RMat::from_row_slice(2, 2, &[1.0, 0.3, 0.3, 1.0]);
     top.check_state(&s).unwrap();
 }
+
+/// The fixed-size right-hand side of (Bog2) used for d = 2, 3, 4 agrees with the matrix form
+/// `Top::derivative` (M' = [M, Ω] − [P, J], P' = [P, Ω], g' = gΩ) to rounding, with and
+/// without the frame; d = 5 (the general path) as well.
+#[test]
+fn top_rhs_fixed_size_agrees_with_the_matrix_form() {
+    use dressing::ode::OdeSystem;
+    use dressing::top::{Top, TopState};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(81);
+    for d in 2..=5 {
+        for frame in [false, true] {
+            let j: Vec<f64> = (0..d)
+                .map(|i| 1.0 + i as f64 + rng.gen_range(0.0..0.5))
+                .collect();
+            let mut top = Top::new(j, frame).unwrap();
+            let a = nalgebra::DMatrix::from_fn(d, d, |_, _| rng.gen_range(-1.0..1.0));
+            let b = nalgebra::DMatrix::from_fn(d, d, |_, _| rng.gen_range(-2.0..2.0));
+            let g = nalgebra::DMatrix::from_fn(d, d, |_, _| rng.gen_range(-1.0..1.0));
+            let s = TopState {
+                omega: &a - a.transpose(),
+                p: &b + b.transpose(),
+                g: frame.then_some(g),
+            };
+            let y = top.pack(&s);
+            let mut dy = vec![0.0; y.len()];
+            top.rhs(0.0, &y, &mut dy);
+            let want = top.pack(&top.derivative(&s));
+            let scale = want.iter().map(|v| v.abs()).fold(1.0, f64::max);
+            for (k, (a, b)) in dy.iter().zip(&want).enumerate() {
+                // sums of ≤ 2d products of size ≲ 20: a few ulps of the scale
+                assert!(
+                    (a - b).abs() < 1e-14 * scale,
+                    "d = {d}, frame = {frame}, component {k}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}
