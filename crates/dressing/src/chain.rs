@@ -213,6 +213,69 @@ fn fbtop_rhs(
     db.gemm(-one, f, b, one);
 }
 
+/// [`fbtop_rhs`] for d = D ≤ 3 on stack arrays, from and to the packed state (row-major
+/// (re, im) pairs): the same formulas and the same Sylvester kernel, without matrix objects.
+#[allow(clippy::needless_range_loop)] // index loops over fixed D, unrolled by the compiler
+#[inline]
+fn fbtop_rhs_fixed<const D: usize>(
+    c: &CMat,
+    alpha: Complex64,
+    solver: &SylvesterSolver,
+    y: &[f64],
+    dy: &mut [f64],
+) {
+    let zero = Complex64::new(0.0, 0.0);
+    let n = 2 * D * D;
+    let mut f = [[zero; D]; D];
+    let mut b = [[zero; D]; D];
+    let mut cm = [[zero; D]; D];
+    for i in 0..D {
+        for j in 0..D {
+            let k = 2 * (i * D + j);
+            f[i][j] = Complex64::new(y[k], y[k + 1]);
+            b[i][j] = Complex64::new(y[n + k], y[n + k + 1]);
+            cm[i][j] = c[(i, j)];
+        }
+    }
+    // g = F² + B
+    let mut g = b;
+    for i in 0..D {
+        for j in 0..D {
+            for l in 0..D {
+                g[i][j] += f[i][l] * f[l][j];
+            }
+        }
+    }
+    // r = [C, g] + 2αC, column-major for the solver
+    let mut r = [zero; 9];
+    for i in 0..D {
+        for j in 0..D {
+            let mut acc = 2.0 * alpha * cm[i][j];
+            for l in 0..D {
+                acc += cm[i][l] * g[l][j] - g[i][l] * cm[l][j];
+            }
+            r[j * D + i] = acc;
+        }
+    }
+    let mut x = [zero; 9];
+    solver.solve_small::<D>(&r[..D * D], &mut x[..D * D]);
+    for i in 0..D {
+        for j in 0..D {
+            let k = 2 * (i * D + j);
+            let df = x[j * D + i];
+            dy[k] = df.re;
+            dy[k + 1] = df.im;
+            // B' = BF − FB
+            let mut db = zero;
+            for l in 0..D {
+                db += b[i][l] * f[l][j] - f[i][l] * b[l][j];
+            }
+            dy[n + k] = db.re;
+            dy[n + k + 1] = db.im;
+        }
+    }
+}
+
 /// The period-one dressing chain (fbtop) with its parameters C and α.
 ///
 /// `CF' + F'C = [C, F² + B] + 2αC`, `B' = [B, F]`, for complex d×d matrices, any d ≥ 1 and
@@ -330,6 +393,11 @@ impl OdeSystem for Chain {
 
     fn rhs(&mut self, _x: f64, y: &[f64], dy: &mut [f64]) {
         let d = self.c.nrows();
+        match d {
+            2 => return fbtop_rhs_fixed::<2>(&self.c, self.alpha, &self.solver, y, dy),
+            3 => return fbtop_rhs_fixed::<3>(&self.c, self.alpha, &self.solver, y, dy),
+            _ => {}
+        }
         let n = 2 * d * d;
         let io = &mut self.buf;
         unpack_into(d, &y[..n], &mut io.f);

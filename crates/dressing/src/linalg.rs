@@ -628,6 +628,20 @@ impl SylvesterSolver {
         x
     }
 
+    /// [`SylvesterSolver::solve_into`] for `d = D ≤ 3` on column-major slices of length D²
+    /// (the stack-array right-hand side of (fbtop) calls it); `D` must equal the solver's d.
+    pub(crate) fn solve_small<const D: usize>(&self, r: &[Complex64], x: &mut [Complex64]) {
+        debug_assert!(D == self.d && D <= 3);
+        solve_fixed::<D>(
+            self.q.as_slice(),
+            self.qh.as_slice(),
+            self.t.as_slice(),
+            self.inv_sum.as_slice(),
+            r,
+            x,
+        );
+    }
+
     /// Solves `C X + X C = R` into `x` without allocating; `work` is a `d×d` scratch matrix
     /// whose contents on entry and exit are irrelevant. This is the call to make at every
     /// right-hand-side evaluation of (fbtop). Non-finite entries of `r` propagate into `x`.

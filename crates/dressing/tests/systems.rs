@@ -308,3 +308,43 @@ fn top_rhs_fixed_size_agrees_with_the_matrix_form() {
         }
     }
 }
+
+/// The stack-array right-hand side of (fbtop) used for d = 2, 3 agrees with the matrix path
+/// (`Chain::derivative`) to rounding, for random complex C, α, F, B; d = 4 as a check of the
+/// dispatch.
+#[test]
+fn fbtop_rhs_fixed_size_agrees_with_the_matrix_path() {
+    use dressing::chain::{Chain, ChainState};
+    use dressing::linalg::CMat;
+    use dressing::ode::OdeSystem;
+    use num_complex::Complex64;
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(82);
+    let mut cm = |d: usize, s: f64| {
+        CMat::from_fn(d, d, |_, _| {
+            Complex64::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0)) * s
+        })
+    };
+    for d in 2..=4 {
+        for _ in 0..5 {
+            let c = CMat::identity(d, d) * Complex64::new(1.5, 0.0) + cm(d, 0.3);
+            let st = ChainState {
+                f: cm(d, 1.0),
+                b: cm(d, 1.0),
+            };
+            let mut ch = Chain::new(c, Complex64::new(0.3, -0.2)).unwrap();
+            let y = st.pack();
+            let mut dy = vec![0.0; y.len()];
+            ch.rhs(0.0, &y, &mut dy);
+            let want = ch.derivative(&st).pack();
+            let scale = want.iter().map(|v| v.abs()).fold(1.0, f64::max);
+            for (k, (a, b)) in dy.iter().zip(&want).enumerate() {
+                // the same kernel; sums of ≤ 3d products in another order: a few ulps
+                assert!(
+                    (a - b).abs() < 1e-14 * scale,
+                    "d = {d}, component {k}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}
