@@ -21,7 +21,7 @@ use num_complex::Complex64;
 
 /// A unit vector of the kernel of `𝓛(μ) + λI` (the right singular vector of its smallest
 /// singular value) and that singular value relative to the largest: near zero exactly when
-/// (λ, μ) is on the curve (specC).
+/// (λ, μ) is on the curve (specC); NaN (with a zero vector) if the SVD fails.
 pub fn kernel_vector(l: &LaxMatrix, lambda: Complex64, mu: Complex64) -> (CVec, f64) {
     let d = l.dim();
     let mut m = l.eval(mu);
@@ -37,7 +37,10 @@ pub fn kernel_vector(l: &LaxMatrix, lambda: Complex64, mu: Complex64) -> (CVec, 
         }
     }
     let smax = svd.singular_values.max();
-    let v_t = svd.v_t.expect("requested");
+    // V* is returned whenever it is asked for; without it there is no kernel vector to give
+    let Some(v_t) = svd.v_t else {
+        return (CVec::zeros(d), f64::NAN);
+    };
     let v = CVec::from_fn(d, |j, _| v_t[(k, j)].conj());
     (v, if smax > 0.0 { smin / smax } else { 0.0 })
 }

@@ -93,9 +93,9 @@ fn normal_forms_of_random_c() {
             };
             let tr_b = s0.b[(0, 0)] + s0.b[(1, 1)];
             let direct = chain_end(&cm, alpha, &s0, 1.0);
-            let normal = chain_end(&cn, alpha, &nf.apply(&s0), 1.0);
+            let normal = chain_end(&cn, alpha, &nf.apply(&s0).unwrap(), 1.0);
             // two runs at rtol 1e-13 (~1e-12 each) through a similarity of condition ≲ 5
-            let err = rel(&nf.undo(&normal, tr_b), &direct);
+            let err = rel(&nf.undo(&normal, tr_b).unwrap(), &direct);
             assert!(err < 1e-10, "trial {trial}, α = {alpha}: {err:e}");
         }
     }
@@ -126,10 +126,15 @@ fn case_a_round_trip_through_painleve_iv() {
         let case = CaseA::new(c(gamma, 0.0), c(alpha, 0.0)).unwrap();
         let s0 = ChainState { f: m2(f), b: m2(b) };
         let (mut flow, y0) = PivFlow::new(case, &s0).unwrap();
-        assert!(rel(&flow.chain_state(0.0, &y0).unwrap(), &traceless(&s0)) < 1e-14);
+        assert!(
+            rel(
+                &flow.chain_state(0.0, &y0).unwrap(),
+                &traceless(&s0).unwrap()
+            ) < 1e-14
+        );
         let y1 = end(&mut flow, &y0, 1.0);
         let rebuilt = flow.chain_state(1.0, &y1).unwrap();
-        let direct = traceless(&chain_end(&case.c_matrix(), case.alpha(), &s0, 1.0));
+        let direct = traceless(&chain_end(&case.c_matrix(), case.alpha(), &s0, 1.0)).unwrap();
         // two runs at rtol 1e-13 and the map (divisions by g₂, h, f₂ of size ~0.1..1)
         let err = rel(&rebuilt, &direct);
         assert!(err < 1e-10, "γ = {gamma}: {err:e}");
@@ -146,10 +151,15 @@ fn case_b_round_trip_through_painleve_xxxiv() {
         let case = CaseB::new(c(alpha, 0.0)).unwrap();
         let s0 = ChainState { f: m2(f), b: m2(b) };
         let (mut flow, y0) = P34Flow::new(case, &s0).unwrap();
-        assert!(rel(&flow.chain_state(0.0, &y0).unwrap(), &traceless(&s0)) < 1e-13);
+        assert!(
+            rel(
+                &flow.chain_state(0.0, &y0).unwrap(),
+                &traceless(&s0).unwrap()
+            ) < 1e-13
+        );
         let y1 = end(&mut flow, &y0, 1.0);
         let rebuilt = flow.chain_state(1.0, &y1).unwrap();
-        let direct = traceless(&chain_end(&case.c_matrix(), case.alpha(), &s0, 1.0));
+        let direct = traceless(&chain_end(&case.c_matrix(), case.alpha(), &s0, 1.0)).unwrap();
         let err = rel(&rebuilt, &direct);
         assert!(err < 1e-10, "α = {alpha}: {err:e}");
     }
@@ -218,6 +228,20 @@ fn the_scalar_case_in_closed_form() {
     let alpha = c(0.8, 0.0);
     let cm = CMat::identity(2, 2) * c(1.3, 0.2);
     let direct = chain_end(&cm, alpha, &s0, 1.0);
-    let err = rel(&scalar_solution(&s0, alpha, 1.0), &direct);
+    let err = rel(&scalar_solution(&s0, alpha, 1.0).unwrap(), &direct);
     assert!(err < 1e-11, "{err:e}");
+}
+
+/// States that are not 2×2 are refused by the normal-form maps and the scalar solution.
+#[test]
+fn non_2x2_states_are_refused() {
+    let bad = ChainState {
+        f: CMat::zeros(3, 3),
+        b: CMat::zeros(3, 3),
+    };
+    let nf = NormalForm::of(&m2([[1.3, 0.0], [0.0, 0.5]])).unwrap();
+    assert!(nf.apply(&bad).is_err());
+    assert!(nf.undo(&bad, c(0.0, 0.0)).is_err());
+    assert!(traceless(&bad).is_err());
+    assert!(scalar_solution(&bad, c(0.5, 0.0), 1.0).is_err());
 }

@@ -22,7 +22,7 @@
 //! `b₁ = (gb₃ − b₃'/2)/c₂`, `b₂ = (c₃ − b₁²)/b₃`, `f₂ = (c₄ + b₃ − 2g²)/(2c₂)`, `f₁,₄ = X ± g`,
 //! `f₃ = c₂`.
 
-use super::{finite, p34_rhs, piv_rhs, CaseA, CaseAIntegrals, CaseB, CaseBIntegrals};
+use super::{check_state, finite, p34_rhs, piv_rhs, CaseA, CaseAIntegrals, CaseB, CaseBIntegrals};
 use super::{PainleveError, PainlevePoint, C64};
 use crate::chain::ChainState;
 use crate::linalg::CMat;
@@ -152,8 +152,9 @@ impl NormalForm {
         &self.s * c * &self.s_inv * self.k
     }
 
-    /// A state in the normal variables: `(SFS⁻¹, SBS⁻¹ − (tr B/2)I)`.
-    pub fn apply(&self, st: &ChainState) -> ChainState {
+    /// A state in the normal variables: `(SFS⁻¹, SBS⁻¹ − (tr B/2)I)` (2×2 finite states only).
+    pub fn apply(&self, st: &ChainState) -> Result<ChainState, PainleveError> {
+        check_state(st)?;
         traceless(&ChainState {
             f: &self.s * &st.f * &self.s_inv,
             b: &self.s * &st.b * &self.s_inv,
@@ -161,23 +162,25 @@ impl NormalForm {
     }
 
     /// Back to the original variables, restoring the trace `tr_b` of B.
-    pub fn undo(&self, st: &ChainState, tr_b: C64) -> ChainState {
+    pub fn undo(&self, st: &ChainState, tr_b: C64) -> Result<ChainState, PainleveError> {
+        check_state(st)?;
         let b = &st.b + CMat::identity(2, 2) * (tr_b / 2.0);
-        ChainState {
+        Ok(ChainState {
             f: &self.s_inv * &st.f * &self.s,
             b: &self.s_inv * b * &self.s,
-        }
+        })
     }
 }
 
 /// The state with B made traceless, `(F, B − (tr B/2)I)`: the trace of B drops out of
 /// (fbtop), and the reductions of section 5 take B traceless.
-pub fn traceless(s: &ChainState) -> ChainState {
+pub fn traceless(s: &ChainState) -> Result<ChainState, PainleveError> {
+    check_state(s)?;
     let h = (s.b[(0, 0)] + s.b[(1, 1)]) / 2.0;
-    ChainState {
+    Ok(ChainState {
         f: s.f.clone(),
         b: &s.b - CMat::identity(2, 2) * h,
-    }
+    })
 }
 
 /// A unit eigenvector of a 2×2 matrix for the eigenvalue `ev`.
@@ -195,13 +198,15 @@ fn eigvec(c: &CMat, ev: C64) -> nalgebra::DVector<C64> {
 }
 
 /// The scalar case `C = cI`: `F = F₀ + αxI`, `B = e^{−F₀x}B₀e^{F₀x}`.
-pub fn scalar_solution(s0: &ChainState, alpha: C64, x: f64) -> ChainState {
+pub fn scalar_solution(s0: &ChainState, alpha: C64, x: f64) -> Result<ChainState, PainleveError> {
+    check_state(s0)?;
+    finite(alpha, "alpha")?;
     let e = crate::ode::magnus::expm(&(&s0.f * C64::new(x, 0.0)));
     let e_inv = crate::ode::magnus::expm(&(&s0.f * C64::new(-x, 0.0)));
-    ChainState {
+    Ok(ChainState {
         f: &s0.f + CMat::identity(2, 2) * (alpha * x),
         b: &e_inv * &s0.b * &e,
-    }
+    })
 }
 
 fn state(f: [C64; 4], b: [C64; 3]) -> ChainState {

@@ -95,8 +95,10 @@ pub(super) fn curve_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
             tolerance: 0.0,
         });
         let (rank, sv) = invariant_rank(&top, &s);
+        let n_integrals = crate::lax::top_invariants(&top, &s, true).len();
         let dim = 9.0 - rank as f64;
-        let gap = |k: usize| sv.get(k).copied().unwrap_or(0.0) / sv[0];
+        let s1 = sv.first().copied().unwrap_or(f64::NAN);
+        let gap = |k: usize| sv.get(k).copied().unwrap_or(0.0) / s1;
         out.push(Claim {
             id: IDS_TORI[n - 1],
             section: "example1-3d",
@@ -106,7 +108,7 @@ pub(super) fn curve_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
                  {} integrals (H, tr Pᵏ, the curve coefficients) have rank {rank} on the \
                  9-dimensional so(3) ⋉ Sym(3) (singular values σ₆/σ₁ = {:.1e}, σ₇/σ₁ = {:.1e} \
                  of the row-scaled Jacobian).",
-                sv.len().max(rank),
+                n_integrals,
                 gap(5),
                 gap(6)
             ),

@@ -87,8 +87,17 @@ pub(super) fn theorem3_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
         let form_err = (&cn - &target).norm() + if right_case { 0.0 } else { 1.0 };
         let tr_b = s0.b[(0, 0)] + s0.b[(1, 1)];
         let direct = chain_end(&cm, alpha, &s0, 1.0)?;
-        let normal = chain_end(&cn, alpha, &nf.apply(&s0), 1.0)?;
-        let cov = rel(&nf.undo(&normal, tr_b), &direct);
+        let normal = chain_end(
+            &cn,
+            alpha,
+            &nf.apply(&s0).map_err(|e| lib_err("Theorem 3", e))?,
+            1.0,
+        )?;
+        let cov = rel(
+            &nf.undo(&normal, tr_b)
+                .map_err(|e| lib_err("Theorem 3", e))?,
+            &direct,
+        );
         let err = form_err.max(cov);
         out.push(Claim {
             id,
@@ -119,8 +128,12 @@ pub(super) fn theorem3_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
     let back0 = flow
         .chain_state(0.0, &y0)
         .map_err(|e| lib_err("(sys1)", e))?;
-    let direct = traceless(&chain_end(&case.c_matrix(), case.alpha(), &s0, 1.0)?);
-    let err = rel(&rebuilt, &direct).max(rel(&back0, &traceless(&s0)));
+    let direct = traceless(&chain_end(&case.c_matrix(), case.alpha(), &s0, 1.0)?)
+        .map_err(|e| lib_err("Theorem 3", e))?;
+    let err = rel(&rebuilt, &direct).max(rel(
+        &back0,
+        &traceless(&s0).map_err(|e| lib_err("Theorem 3", e))?,
+    ));
     out.push(Claim {
         id: "thm3-roundtrip-a",
         section: "painleve",
@@ -147,8 +160,12 @@ pub(super) fn theorem3_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
     let back0 = flow
         .chain_state(0.0, &y0)
         .map_err(|e| lib_err("(sys2)", e))?;
-    let direct = traceless(&chain_end(&case.c_matrix(), case.alpha(), &s0, 1.0)?);
-    let err = rel(&rebuilt, &direct).max(rel(&back0, &traceless(&s0)));
+    let direct = traceless(&chain_end(&case.c_matrix(), case.alpha(), &s0, 1.0)?)
+        .map_err(|e| lib_err("Theorem 3", e))?;
+    let err = rel(&rebuilt, &direct).max(rel(
+        &back0,
+        &traceless(&s0).map_err(|e| lib_err("Theorem 3", e))?,
+    ));
     out.push(Claim {
         id: "thm3-roundtrip-b",
         section: "painleve",
@@ -245,7 +262,10 @@ pub(super) fn theorem3_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
     let alpha = z(0.8);
     let cm = CMat::identity(2, 2) * Complex64::new(1.3, 0.2);
     let direct = chain_end(&cm, alpha, &s0, 1.0)?;
-    let err = rel(&scalar_solution(&s0, alpha, 1.0), &direct);
+    let err = rel(
+        &scalar_solution(&s0, alpha, 1.0).map_err(|e| lib_err("Theorem 3", e))?,
+        &direct,
+    );
     out.push(Claim {
         id: "thm3-scalar",
         section: "painleve",
@@ -259,20 +279,20 @@ pub(super) fn theorem3_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
         tolerance: 1e-10,
     });
     // erratum C8: the diagonal oscillator form needs [F₀, B₀] = 0
-    let u_at = |s0: &ChainState, x: f64| {
-        let st = scalar_solution(s0, alpha, x);
-        &st.f * &st.f - CMat::identity(2, 2) * alpha + &st.b
+    let u_at = |s0: &ChainState, x: f64| -> Result<CMat, PaperError> {
+        let st = scalar_solution(s0, alpha, x).map_err(|e| lib_err("Theorem 3", e))?;
+        Ok(&st.f * &st.f - CMat::identity(2, 2) * alpha + &st.b)
     };
-    let comm = |s0: &ChainState| {
-        let (a, b) = (u_at(s0, 0.0), u_at(s0, 1.0));
-        (&a * &b - &b * &a).norm() / (a.norm() * b.norm())
+    let comm = |s0: &ChainState| -> Result<f64, PaperError> {
+        let (a, b) = (u_at(s0, 0.0)?, u_at(s0, 1.0)?);
+        Ok((&a * &b - &b * &a).norm() / (a.norm() * b.norm()))
     };
     let diag = ChainState {
         f: m2([[0.4, 0.0], [0.0, -0.3]]),
         b: m2([[0.2, 0.0], [0.0, 0.7]]),
     };
-    let commuting = comm(&diag);
-    let generic = comm(&data_b());
+    let commuting = comm(&diag)?;
+    let generic = comm(&data_b())?;
     out.push(Claim {
         id: "thm3-scalar-reducible",
         section: "painleve",
