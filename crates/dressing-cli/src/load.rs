@@ -7,6 +7,16 @@ use std::path::Path;
 
 /// Read and check a problem file.
 pub fn load(path: &Path) -> Result<Problem, UserError> {
+    let text = read(path)?;
+    dressing::problem::from_toml(&text).map_err(|e| UserError {
+        file: Some(path.to_path_buf()),
+        field: e.field,
+        message: e.message,
+    })
+}
+
+/// The text of a problem file, within the size limit.
+pub fn read(path: &Path) -> Result<String, UserError> {
     let limit = dressing::limits::MAX_PROBLEM_BYTES;
     let cannot =
         |e: std::io::Error| UserError::file(path, format!("cannot read the problem file: {e}"));
@@ -28,9 +38,5 @@ pub fn load(path: &Path) -> Result<Problem, UserError> {
         &mut text,
     )
     .map_err(cannot)?;
-    dressing::problem::from_toml(&text).map_err(|e| UserError {
-        file: Some(path.to_path_buf()),
-        field: e.field,
-        message: e.message,
-    })
+    Ok(text)
 }

@@ -6,6 +6,7 @@
 mod darboux;
 mod error;
 mod figures;
+mod kdv;
 mod load;
 mod output;
 mod plot;
@@ -40,6 +41,9 @@ enum Command {
     /// The matrix Darboux transformation (u1) of a periodic [potential] at β below its
     /// spectrum, written as a new problem file.
     Darboux(darboux::DarbouxArgs),
+    /// Evolve a periodic potential by a flow of the matrix KdV hierarchy (vt) (t1, t2, t3) or
+    /// by the commutator or nonlocal flow, and check that its spectrum stays fixed.
+    Kdv(kdv::KdvArgs),
     /// List the named problems of the paper (for a [named] table), with their parameters and
     /// the equation each comes from.
     Examples(ExamplesArgs),
@@ -100,6 +104,7 @@ fn main() -> ExitCode {
         Command::Eigen(a) => spectrum::eigen(a),
         Command::Examples(a) => examples(a),
         Command::Darboux(a) => darboux::darboux(a),
+        Command::Kdv(a) => kdv::kdv(a),
         Command::Figures(a) => figures::figures(a),
         Command::Reproduce(a) => report::reproduce(a),
     };

@@ -32,7 +32,7 @@ const PALETTE: [RGBColor; 10] = [
 /// picture with legend).
 const MAX_LABELLED: usize = 12;
 
-fn colour(k: usize) -> RGBColor {
+pub(crate) fn colour(k: usize) -> RGBColor {
     PALETTE[k % PALETTE.len()]
 }
 
@@ -44,7 +44,7 @@ fn band_grey(m: usize, max: usize) -> RGBColor {
 }
 
 /// Subscript digits, for the indices of Uᵢⱼ.
-fn sub(n: usize) -> String {
+pub(crate) fn sub(n: usize) -> String {
     n.to_string()
         .chars()
         .map(|c| ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'][c as usize - '0' as usize])

@@ -532,10 +532,19 @@ impl PeriodicChain {
     /// Derivatives of `(F_1..F_N, B_1..B_N)`.
     pub fn derivative(&self, fs: &[CMat], bs: &[CMat]) -> (Vec<CMat>, Vec<CMat>) {
         let n = self.n;
-        let d = self.dim();
         let g: Vec<CMat> = (0..n).map(|k| &fs[k] * &fs[k] + &bs[k]).collect();
+        let dfs = self.solve_f(&g, self.alpha);
+        let dbs: Vec<CMat> = (0..n).map(|k| &bs[k] * &fs[k] - &fs[k] * &bs[k]).collect();
+        (dfs, dbs)
+    }
+
+    /// The derivatives `F'_n` from `G_n = F_n² + B_n` (linear in G): the solution of
+    /// `F'_{n+1} + F'_n = G_{n+1} − G_n`, `G_{N+1} = C G_1 C⁻¹ + 2α I` (fbx), (perN).
+    pub(crate) fn solve_f(&self, g: &[CMat], alpha: Complex64) -> Vec<CMat> {
+        let n = self.n;
+        let d = self.dim();
         // G_{N+1} = C G_1 C⁻¹ + 2α I
-        let g_next = &self.c * &g[0] * &self.c_inv + CMat::identity(d, d) * (2.0 * self.alpha);
+        let g_next = &self.c * &g[0] * &self.c_inv + CMat::identity(d, d) * (2.0 * alpha);
         let r = |k: usize| -> CMat {
             if k + 1 < n {
                 &g[k + 1] - &g[k]
@@ -551,11 +560,14 @@ impl PeriodicChain {
         }
         let rhs = (r(n - 1) - &s[n - 1]) * &self.c;
         let x = self.solver.solve(&rhs);
-        let dfs: Vec<CMat> = (0..n)
+        (0..n)
             .map(|k| if k % 2 == 0 { &s[k] + &x } else { &s[k] - &x })
-            .collect();
-        let dbs: Vec<CMat> = (0..n).map(|k| &bs[k] * &fs[k] - &fs[k] * &bs[k]).collect();
-        (dfs, dbs)
+            .collect()
+    }
+
+    /// C⁻¹.
+    pub fn c_inverse(&self) -> &CMat {
+        &self.c_inv
     }
 
     /// The equivalent period-one chain of dimension Nd (the block reduction after (fbtop)):

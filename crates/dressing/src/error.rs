@@ -61,6 +61,9 @@ pub enum Error {
     /// The data of a picture of a problem ([`crate::pictures`]).
     #[error(transparent)]
     Picture(#[from] crate::pictures::PictureError),
+    /// The KdV flows of section 8 ([`crate::kdv`]).
+    #[error(transparent)]
+    Kdv(#[from] crate::kdv::KdvError),
     /// The spectrum of a problem ([`crate::spectral::spectrum`]).
     #[error(transparent)]
     Spectrum(#[from] crate::spectral::spectrum::SpectrumError),

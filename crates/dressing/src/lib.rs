@@ -84,6 +84,7 @@ mod dd;
 pub mod eigenfunction;
 pub mod error;
 pub mod exact;
+pub mod kdv;
 pub mod lagrangian;
 pub mod lattice;
 pub mod lax;

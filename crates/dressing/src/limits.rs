@@ -51,3 +51,13 @@ pub fn default_max_steps(d: usize) -> usize {
 /// step is kept to sample the output points; a stiff state would otherwise take memory
 /// without bound).
 pub const MAX_DENSE_BYTES: usize = 256 << 20;
+
+/// The largest grid of the KdV solver ([`crate::kdv`]): points per period and entry.
+pub const MAX_KDV_POINTS: usize = 1 << 16;
+
+/// The largest dimension d of the KdV solver's d×d fields ([`crate::kdv`]).
+pub const MAX_KDV_DIM: usize = 8;
+
+/// The highest local flow t_k of (vt) the KdV solver generates ([`crate::kdv::symbolic`]):
+/// the words of the recursion grow like Catalan numbers in k.
+pub const MAX_KDV_FLOW: usize = 5;

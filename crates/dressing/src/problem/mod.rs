@@ -15,11 +15,13 @@
 //! ```
 
 mod expr;
+mod kdv;
 mod load;
 mod potential;
 mod schema;
 
 pub use expr::{fix_unary_minus, ExprPotential};
+pub use kdv::{kdv_from_toml, KdvInput};
 pub use load::from_toml;
 pub use schema::parse_complex;
 
