@@ -19,7 +19,7 @@ pub struct KdvArgs {
     #[arg(long, default_value = "t2")]
     pub flow: String,
     /// The final time T.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub t_end: f64,
     /// Snapshots after t = 0, equally spaced, the last at T.
     #[arg(long, default_value_t = 4)]

@@ -258,17 +258,93 @@ fn even_v(d: usize, seed: u64) -> PeriodicField {
 }
 
 #[test]
-fn nonlocal_and_commutator_flows_are_isospectral() {
+fn commutator_flows_are_isospectral() {
     for (d, seed) in [(2usize, 21u64), (3, 22)] {
         let v = even_v(d, seed);
-        // C symmetric: the flow keeps V real symmetric (so that Hill's method applies) when
-        // ... C = diagonal keeps {V_x, C} symmetric only if C is scalar; use C = cI + small
-        // antisymmetric part for the commutator flow (conjugation by an orthogonal matrix)
+        // C antisymmetric: conjugation by a rotation keeps V real symmetric (Hill's method)
         let k = CMat::from_fn(d, d, |i, j| c(0.3 * (j as f64 - i as f64)));
         check_isospectral(&v, &Flow::Commutator(k), 30.0, 1.0);
-        let cs = CMat::from_fn(d, d, |i, j| c(if i == j { 0.5 } else { 0.0 }));
-        check_isospectral(&v, &Flow::Nonlocal(cs), 30.0, 1.0);
     }
+}
+
+/// V = diag(V₁(x), v₂(x)) with a 2×2 block V₁ and a 1×1 block v₂ (random, real symmetric).
+fn block_v(seed: u64) -> PeriodicField {
+    let full = even_v(3, seed);
+    let samples: Vec<CMat> = full
+        .samples()
+        .into_iter()
+        .enumerate()
+        .map(|(p, m)| {
+            // (the samples of an FFT carry imaginary rounding: keep the real part)
+            let mut m = m.map(|z| c(z.re));
+            for k in 0..2 {
+                m[(k, 2)] = c(0.0);
+                m[(2, k)] = c(0.0);
+            }
+            // an odd part, so that the blocks are not even functions
+            m[(0, 1)] += c(0.2 * (2.0 * PI * p as f64 / 128.0).sin());
+            m[(1, 0)] = m[(0, 1)];
+            m
+        })
+        .collect();
+    PeriodicField::from_samples(full.grid().clone(), FieldKind::V, &samples).unwrap()
+}
+
+#[test]
+fn nonlocal_flow_is_isospectral_where_it_stays_periodic() {
+    // C = diag(c, c, c'): for V in the commutant of C (block diagonal) W commutes with C and
+    // the flow moves the blocks with the speeds 2c and 2c'
+    let v = block_v(23);
+    let cm = CMat::from_fn(3, 3, |i, j| {
+        c(if i != j {
+            0.0
+        } else if i < 2 {
+            0.5
+        } else {
+            1.2
+        })
+    });
+    check_isospectral(&v, &Flow::Nonlocal(cm.clone()), 30.0, 1.0);
+    // the blocks are translated: V₁(x, t) = V₁(x + t), v₂(x, t) = v₂(x + 2.4t); at t = 2π/64
+    // (two grid steps for V₁) the shift of V₁ is exact on the grid
+    let t = 2.0 * PI / 64.0;
+    let end = run_to(&v, &Flow::Nonlocal(cm), t, &KdvOptions::default());
+    let (a, b) = (v.samples(), end.samples());
+    let err = (0..128)
+        .map(|p| {
+            (0..2)
+                .flat_map(|i| (0..2).map(move |j| (i, j)))
+                .map(|(i, j)| (b[p][(i, j)] - a[(p + 2) % 128][(i, j)]).norm())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max);
+    // RK-type integration of a transport at rtol 1e-11 (no linear part: the flow is explicit)
+    assert!(err < 1e-9, "{err:e}");
+}
+
+#[test]
+fn nonlocal_flow_leaving_the_periodic_class_is_stopped() {
+    // a generic V and a non-scalar C: d⟨U⟩/dt = 2[⟨[V, V_x]⟩, C] ≠ 0 soon, and the run stops
+    // with the snapshots computed so far
+    use dressing::kdv::KdvError;
+    let v = even_v(2, 24);
+    let cm = CMat::from_fn(2, 2, |i, j| c(if i == j { 0.5 + i as f64 } else { 0.0 }));
+    let mut s = KdvSolver::new(&v, &Flow::Nonlocal(cm)).unwrap();
+    let run = s
+        .run(&v, &[0.001, 1.0], &KdvOptions::default(), &mut |_| {})
+        .unwrap();
+    assert!(
+        matches!(run.stopped, Some(KdvError::LeavesPeriodicClass { .. })),
+        "{:?}",
+        run.stopped
+    );
+    assert!(!run.snapshots.is_empty());
+    // and on U alone the nonlocal flow is refused: it needs V
+    let u = v.potential();
+    assert!(matches!(
+        KdvSolver::new(&u, &Flow::Nonlocal(CMat::identity(2, 2))),
+        Err(KdvError::NeedsV)
+    ));
 }
 
 /// `‖Φ_Y(s)Φ_X(s)y − Φ_X(s)Φ_Y(s)y‖` for two flows.
