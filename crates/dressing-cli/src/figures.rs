@@ -326,6 +326,51 @@ fn pseudo_mathieu() -> Result<Figure, UserError> {
     })
 }
 
+/// The 2-D top's potential under the matrix KdV flow t₂ (section 8, not a figure of the
+/// paper): U₁₁, U₁₂, U₂₂ at t = 0, 0.25, 0.5.
+fn kdv_top2d() -> Result<Figure, UserError> {
+    let (snaps, drift) = figures::kdv_top2d(&[0.25, 0.5]).map_err(lib_err)?;
+    let names = ["U₁₁", "U₁₂", "U₂₂"];
+    let mut rows = Vec::new();
+    let mut panels = Vec::new();
+    let period = snaps[0].1.last().copied().unwrap_or(1.0) * snaps[0].1.len() as f64
+        / (snaps[0].1.len() - 1).max(1) as f64;
+    for (e, name) in names.iter().enumerate() {
+        let all = snaps.iter().flat_map(|s| s.2[e].iter().copied());
+        let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        let pad = 0.08 * (hi - lo).max(1e-9);
+        let title = if e == 0 {
+            format!("The 2-D top's potential (Utoptil) under the matrix KdV flow t₂: {name} (edges moved by {drift:.0e})")
+        } else {
+            name.to_string()
+        };
+        let mut p = Panel::new(title, "x", name, (0.0, period), (lo - pad, hi + pad));
+        for (k, (t, xs, u)) in snaps.iter().enumerate() {
+            let mut pts: Vec<(f64, f64)> = xs.iter().copied().zip(u[e].iter().copied()).collect();
+            if let Some(&(_, y0)) = pts.first() {
+                pts.push((period, y0));
+            }
+            for &(x, y) in &pts {
+                rows.push(vec![*t, e as f64, x, y]);
+            }
+            let colour = [BLUE, ORANGE, GREEN][k % 3];
+            p.curve((e == 0).then(|| format!("t = {t}")), colour, &pts);
+        }
+        panels.push(p);
+    }
+    Ok(Figure {
+        name: "kdv-top2d",
+        rows: 3,
+        cols: 1,
+        size: (1000, 900),
+        panels,
+        csv_header: "t,entry,x,u",
+        csv_rows: rows,
+    })
+}
+
 fn oscillator_potential() -> Result<Figure, UserError> {
     let xs = grid(-15.0, 15.0, 3000);
     let [u11, u12, u22] = figures::oscillator_potential(&xs).map_err(lib_err)?;
@@ -1008,12 +1053,13 @@ pub fn figures(args: &FiguresArgs) -> Result<String, UserError> {
         std::fs::create_dir_all(&d)
             .map_err(|e| UserError::file(&d, format!("cannot create the output folder: {e}")))?;
     }
-    let builders: [fn() -> Result<Figure, UserError>; 5] = [
+    let builders: [fn() -> Result<Figure, UserError>; 6] = [
         pseudo_mathieu,
         oscillator_potential,
         oscillator_phieq,
         top2d_curves,
         top3d_curves,
+        kdv_top2d,
     ];
     let mut report = String::new();
     for b in builders {

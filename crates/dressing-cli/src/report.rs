@@ -316,6 +316,15 @@ fn caption(name: &str) -> String {
             "<b>Figure {n} of the paper ({PAPER}).</b> {}",
             equation_titles(&esc(what))
         ),
+        None if name == "kdv-top2d" => format!(
+            "<b>A figure for section 8</b> (not in {PAPER}). {}",
+            equation_titles(&esc(
+                "The entries of the 2-D top's potential (Utoptil) for δ = 1/2, r = 2, h = 4 at \
+                 t = 0, 0.25 and 0.5 under the matrix KdV flow t₂ of (vt), \
+                 U_t = U_xxx − 3(UU_x + U_xU): the potential changes shape while its periodic \
+                 and antiperiodic eigenvalues stay fixed."
+            ))
+        ),
         None => format!("<b>A figure drawn for this part</b> (not in {PAPER}): {name}."),
     }
 }

@@ -201,3 +201,28 @@ pub fn top3d_curves(n: usize, ys: &[f64], window: (f64, f64)) -> Result<Top3dPan
         dim: d,
     })
 }
+
+/// The 2-D top's potential (Utoptil) under the matrix KdV flow t₂ of (vt): for each time,
+/// the grid points x and the entries U₁₁, U₁₂, U₂₂ there (a figure drawn for section 8),
+/// with the largest change of the periodic and antiperiodic eigenvalues between the first
+/// and the last time.
+pub fn kdv_top2d(times: &[f64]) -> Result<(Vec<(f64, Vec<f64>, [Vec<f64>; 3])>, f64), PaperError> {
+    let run = super::claims::kdv::top2d_under_t2(times)?;
+    let first = &run.snapshots[0].field;
+    let last = &run.snapshots[run.snapshots.len() - 1].field;
+    let drift = crate::kdv::evolve::spectral_check(first, last)
+        .map_err(|e| fail("(vt)", e))?
+        .max_drift();
+    let out = run
+        .snapshots
+        .iter()
+        .map(|s| {
+            let g = s.field.grid();
+            let xs: Vec<f64> = (0..g.points()).map(|p| g.x(p)).collect();
+            let u = s.field.samples();
+            let entry = |i: usize, j: usize| u.iter().map(|m| m[(i, j)].re).collect::<Vec<f64>>();
+            (s.t, xs, [entry(0, 0), entry(0, 1), entry(1, 1)])
+        })
+        .collect();
+    Ok((out, drift))
+}

@@ -86,7 +86,7 @@ pub struct PaperError {
 }
 
 /// The sections of the report, in order.
-pub const SECTIONS: [Section; 9] = [
+pub const SECTIONS: [Section; 10] = [
     Section {
         key: "example1-2d",
         title: "Example 1: the 2-D top and its band spectrum",
@@ -132,17 +132,23 @@ pub const SECTIONS: [Section; 9] = [
         title: "The 2×2 Painlevé reductions",
         figures: &[],
     },
+    Section {
+        key: "kdv",
+        title: "Section 8: the matrix KdV hierarchy and the Novikov equations",
+        figures: &["kdv-top2d"],
+    },
 ];
 
 /// One group of claims: appends its claims.
 type Step = fn(&mut Vec<Claim>) -> Result<(), PaperError>;
 
 mod curves;
+pub(crate) mod kdv;
 mod lagrangian;
 mod lattice;
 mod theorem3;
 
-const STEPS: [Step; 15] = [
+const STEPS: [Step; 16] = [
     pseudo_mathieu_claims,
     top2d_claims,
     theorem2_claims,
@@ -158,6 +164,7 @@ const STEPS: [Step; 15] = [
     curves::curve_claims,
     lattice::lattice_claims,
     theorem3::theorem3_claims,
+    kdv::kdv_claims,
 ];
 
 /// Every claim, recomputed (about a second in release mode); `progress(done, total)` is
