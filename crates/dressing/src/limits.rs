@@ -60,4 +60,4 @@ pub const MAX_KDV_DIM: usize = 8;
 
 /// The highest local flow t_k of (vt) the KdV solver generates ([`crate::kdv::symbolic`]):
 /// the words of the recursion grow like Catalan numbers in k.
-pub const MAX_KDV_FLOW: usize = 5;
+pub const MAX_KDV_FLOW: usize = 4;

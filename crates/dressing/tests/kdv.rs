@@ -513,7 +513,8 @@ fn novikov_for_period_one_agrees_with_lemma_one() {
     let b = CMat::from_fn(d, d, |i, j| c(0.5 * ((i * j) as f64).sin() + 0.2));
     let alpha = 0.25;
     let pc = PeriodicChain::new(cm.clone(), c(alpha), 1).unwrap();
-    let ours = NovikovResidual::new(&pc, &[f.clone()], &[b.clone()]).unwrap();
+    let ours =
+        NovikovResidual::new(&pc, std::slice::from_ref(&f), std::slice::from_ref(&b)).unwrap();
     let mut chain = Chain::new(cm, c(alpha)).unwrap();
     let lemma = NovikovCommutator::new(&mut chain, &ChainState { f, b });
     // [L, A] = K₁D + K₀ = −(AL − LA) = −(K + 2αA)

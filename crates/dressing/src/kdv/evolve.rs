@@ -213,7 +213,7 @@ pub fn spectral_check(a: &PeriodicField, b: &PeriodicField) -> Result<SpectralCh
     }
 }
 
-/// The flow named `name` (`t1` … `t5`, `commutator`, `nonlocal`), with the matrix C where it
+/// The flow named `name` (`t1` … `t4`, `commutator`, `nonlocal`), with the matrix C where it
 /// needs one.
 pub fn flow_by_name(name: &str, c: Option<&CMat>) -> Result<Flow, KdvError> {
     let need_c = || c.cloned().ok_or(KdvError::NeedsC);

@@ -152,7 +152,7 @@ pub enum KdvError {
     #[error("the commutator and nonlocal flows need the matrix C: give `C` in the [kdv] table")]
     NeedsC,
     /// An unknown flow name.
-    #[error("unknown flow \"{0}\": the flows are t1, t2, t3 (up to t5), commutator and nonlocal")]
+    #[error("unknown flow \"{0}\": the flows are t1, t2, t3 (up to t4), commutator and nonlocal")]
     FlowName(String),
     /// A tolerance that is not a positive finite number.
     #[error("the tolerance {0} is not a positive finite number")]

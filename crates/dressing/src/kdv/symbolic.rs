@@ -402,9 +402,9 @@ fn solve_exact(images: &[DiffPoly], target: &DiffPoly) -> Option<Vec<Rational>> 
         for i in 0..a.len() {
             if i != r && !a[i][col].is_zero() {
                 let f = a[i][col];
-                for k in 0..=n {
-                    let t = a[r][k].mul(f);
-                    a[i][k] = a[i][k].add(t.neg());
+                let pivot_row = a[r].clone();
+                for (x, p) in a[i].iter_mut().zip(&pivot_row) {
+                    *x = x.add(p.mul(f).neg());
                 }
             }
         }

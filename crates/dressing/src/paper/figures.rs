@@ -202,11 +202,14 @@ pub fn top3d_curves(n: usize, ys: &[f64], window: (f64, f64)) -> Result<Top3dPan
     })
 }
 
+/// One time of [`kdv_top2d`]: t, the grid points, and U₁₁, U₁₂, U₂₂ there.
+pub type KdvSnapshot = (f64, Vec<f64>, [Vec<f64>; 3]);
+
 /// The 2-D top's potential (Utoptil) under the matrix KdV flow t₂ of (vt): for each time,
 /// the grid points x and the entries U₁₁, U₁₂, U₂₂ there (a figure drawn for section 8),
 /// with the largest change of the periodic and antiperiodic eigenvalues between the first
 /// and the last time.
-pub fn kdv_top2d(times: &[f64]) -> Result<(Vec<(f64, Vec<f64>, [Vec<f64>; 3])>, f64), PaperError> {
+pub fn kdv_top2d(times: &[f64]) -> Result<(Vec<KdvSnapshot>, f64), PaperError> {
     let run = super::claims::kdv::top2d_under_t2(times)?;
     let first = &run.snapshots[0].field;
     let last = &run.snapshots[run.snapshots.len() - 1].field;
