@@ -260,8 +260,31 @@ fn env_number(key: &str, default: u64) -> u64 {
         .unwrap_or(default)
 }
 
+/// The tests of this file one at a time: each measures the peak of the memory live.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+#[test]
+fn a_one_row_matrix_near_the_size_limit_takes_no_memory_to_refuse() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    // 15 MiB of text: the TOML tree of it took 770 MB before its shape could be checked
+    let n = (15 << 20) / 4;
+    let text = format!(
+        "[chain]\nC = [[{}]]\nF = [[1]]\nB = [[1]]\n",
+        vec!["1.0"; n].join(",")
+    );
+    let base = LIVE.load(Ordering::Relaxed);
+    PEAK.store(base, Ordering::Relaxed);
+    let e = from_toml(&text).unwrap_err();
+    let peak = PEAK.load(Ordering::Relaxed).saturating_sub(base);
+    assert_eq!(e.field.as_deref(), Some("chain.C[1]"), "{e}");
+    // the names of the arrays open and the message: a few hundred bytes (1 MiB leaves room
+    // for what other threads of the harness allocate meanwhile)
+    assert!(peak < 1 << 20, "{peak} bytes");
+}
+
 #[test]
 fn mutated_examples_load_and_run_within_bounds() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let cases = env_number("DRESSING_FUZZ_CASES", 600);
     let seed = env_number("DRESSING_FUZZ_SEED", 16);
     // (DRESSING_FUZZ_VERBOSE=1 prints every case before it runs, for one that aborts)

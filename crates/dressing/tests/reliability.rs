@@ -218,8 +218,11 @@ fn default_step_limit_is_a_few_seconds_at_every_dimension() {
 
 #[test]
 fn sizes_beyond_the_limits_are_refused_up_front() {
+    // (refused while the text is read, with the number of entries)
     let m = refused(&top_text(500, 1.0), "top.J");
-    assert!(m.contains("d = 500") && m.contains("32"), "{m}");
+    assert!(m.contains("has 500 entries, more than 32"), "{m}");
+    let m = refused(&top_text(33, 1.0), "top.J");
+    assert!(m.contains("has 33 entries, more than 32"), "{m}");
     // a potential of 20×20 for spectra
     let row = |i: usize| {
         let cells: Vec<String> = (0..20)
@@ -251,17 +254,103 @@ fn sizes_beyond_the_limits_are_refused_up_front() {
     .unwrap_err();
     assert!(e.to_string().contains("rows"), "{e}");
     assert!(t0.elapsed().as_secs_f64() < 5.0);
-    // a one-row matrix of a million entries: refused by its shape
-    let big = format!(
-        "[chain]\nC = [[{}]]\nF = [[1]]\nB = [[1]]\n",
-        vec!["1.0"; 1_000_000].join(",")
+    // a row beyond the largest dimension (but within it, the shape is checked as before)
+    let m = refused(
+        &format!(
+            "[chain]\nC = [[{}]]\nF = [[1]]\nB = [[1]]\n",
+            vec!["1.0"; 33].join(",")
+        ),
+        "chain.C[1]",
     );
-    let m = refused(&big, "chain.C");
+    assert!(
+        m.contains("has 33 entries, more than 32") && m.contains("line 2"),
+        "{m}"
+    );
+    let m = refused(
+        &format!(
+            "[chain]\nC = [[{}]]\nF = [[1]]\nB = [[1]]\n",
+            vec!["1.0"; 32].join(",")
+        ),
+        "chain.C",
+    );
     assert!(m.contains("square"), "{m}");
     // a text beyond the size limit is not parsed at all
     let huge = "#".repeat(dressing::limits::MAX_PROBLEM_BYTES + 1);
     let e = from_toml(&huge).unwrap_err();
     assert!(e.message.contains("16 MiB"), "{e}");
+}
+
+/// A text of about 15 MiB (just under the size limit): `head`, `entry` repeated and separated
+/// by commas, `tail`.
+fn near_the_size_limit(head: &str, tail: &str, entry: &str) -> String {
+    let n = (15 << 20) / (entry.len() + 1);
+    let entries = vec![entry; n].join(",");
+    let t = format!("{head}{entries}{tail}");
+    assert!(t.len() < dressing::limits::MAX_PROBLEM_BYTES);
+    t
+}
+
+#[test]
+fn a_huge_matrix_is_refused_while_the_text_is_read() {
+    // a one-row "matrix" of four million entries: the TOML tree of it took 790 MB and 2 s
+    // before its shape was seen; the shapes are checked while the text is read, at the 33rd
+    // entry (measured: 20 MB of resident memory, the text itself, and 0.01 s in all)
+    let cases = [
+        (
+            "[chain]\nC = [[",
+            "]]\nF = [[1]]\nB = [[1]]\n",
+            "1.0",
+            "chain.C[1]",
+        ),
+        (
+            "[top]\nJ = [1, 2]\nOmega = [[0, 1], [-1, 0]]\nP = [[",
+            "]]\n",
+            "0.5",
+            "top.P[1]",
+        ),
+        // a column of four million rows
+        (
+            "[chain]\nC = [[1], [0]]\nF = [",
+            "]\nB = [[1]]\n",
+            "[1]",
+            "chain.F",
+        ),
+        ("[top]\nJ = [", "]\n", "1", "top.J"),
+        (
+            "[potential]\nperiod = \"pi\"\nU = [[",
+            "]]\n",
+            "\"x\"",
+            "potential.U[1]",
+        ),
+        // the samples of a tabulated potential are a list of any length, their rows are not
+        (
+            "[potential.table]\nstep = 0.1\nU = [[[1]], [[",
+            "]]]\n",
+            "2",
+            "potential.table.U[2][1]",
+        ),
+        (
+            "[satellite]\nJ = [1, 2, 3]\nomega = [0, 0, 1]\nmasses = [{ m = 1, position = [",
+            "] }]\n",
+            "1",
+            "satellite.masses[1].position",
+        ),
+    ];
+    for (head, tail, entry, field) in cases {
+        let text = near_the_size_limit(head, tail, entry);
+        let t0 = Instant::now();
+        let m = refused(&text, field);
+        let secs = t0.elapsed().as_secs_f64();
+        assert!(m.contains("entries, more than 32"), "{m}");
+        // a pass over the text without memory (measured 10 ms); the tree took 2 s
+        assert!(secs < 0.5, "{field}: {secs} s");
+    }
+    // a long list of samples whose matrices are small is read (and its shape checked after)
+    let text = format!(
+        "[potential.table]\nstep = 0.01\nperiodic = true\nU = [{}]\n",
+        vec!["[[1, 0], [0, 2]]"; 1000].join(", ")
+    );
+    assert!(from_toml(&text).is_ok());
 }
 
 // --- no non-finite results ----------------------------------------------------------

@@ -10,7 +10,7 @@ use crate::top::{Top, TopState};
 use num_complex::Complex64;
 
 /// Line and column (1-based) of a byte offset.
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
+pub(super) fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
     let col = before
@@ -137,7 +137,9 @@ pub(super) fn plain_message(msg: &str) -> String {
 }
 
 /// Read and check the text of a problem file (at most
-/// [`crate::limits::MAX_PROBLEM_BYTES`]).
+/// [`crate::limits::MAX_PROBLEM_BYTES`]; a matrix or vector with more than
+/// [`crate::limits::MAX_SYSTEM_DIM`] rows or entries is refused while the text is read, before
+/// the TOML tree is built).
 pub fn from_toml(text: &str) -> Result<Problem, ProblemError> {
     let limit = crate::limits::MAX_PROBLEM_BYTES;
     if text.len() > limit {
@@ -149,6 +151,8 @@ pub fn from_toml(text: &str) -> Result<Problem, ProblemError> {
             limit >> 20
         )));
     }
+    // the shapes of the matrices before the parser's tree is built (its memory)
+    super::shape::check(text)?;
     let raw: RawProblem = toml::from_str(text).map_err(|e| {
         let msg = plain_message(e.message());
         match e.span() {

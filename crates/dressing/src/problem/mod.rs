@@ -18,6 +18,7 @@ mod expr;
 mod load;
 mod potential;
 mod schema;
+mod shape;
 
 pub use expr::{fix_unary_minus, ExprPotential};
 pub use load::from_toml;
