@@ -1245,3 +1245,69 @@ fn tiny_and_extreme_levels_print_as_numbers() {
     assert!(!out.contains("NaN") && !out.contains("-0.000"), "{out}");
     assert!(!out.contains("0.0000000000000000"), "{out}");
 }
+
+#[test]
+fn results_that_overflow_are_errors_without_a_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    // a 24-dimensional top with entries of P about 1e13 (P of rank two, eigenvalues about
+    // ±1e14): tr P²² ~ 1e308 and above have no double
+    let d = 24;
+    let p: Vec<Vec<f64>> = (0..d)
+        .map(|i| (0..d).map(|k| 1e13 * ((i + k) as f64).cos()).collect())
+        .collect();
+    let om: Vec<Vec<f64>> = (0..d)
+        .map(|i| (0..d).map(|k| (i as f64 - k as f64).sin()).collect())
+        .collect();
+    let j: Vec<f64> = (0..d).map(|i| 1.0 + 0.1 * i as f64).collect();
+    let text = format!("[top]\nJ = {j:?}\nOmega = {om:?}\nP = {p:?}\n");
+    for extra in [&[][..], &["--json"][..]] {
+        let mut args = vec!["--x-end", "0.1"];
+        args.extend_from_slice(extra);
+        let (status, stdout, stderr) = simulate_text(&text, &args);
+        assert_user_error(status, &stderr, &["tr(P^2", "rescale"]);
+        assert!(
+            !stderr.contains("NaN") && !stderr.contains("inf"),
+            "{stderr}"
+        );
+        assert!(
+            !stdout.contains("NaN") && !stdout.contains("null"),
+            "{stdout}"
+        );
+    }
+    // the oscillator at the ends of its range: finite levels (exit 0) or an error, in text
+    // and JSON; a confining potential whose Galerkin matrices overflow: an error without NaN
+    let cases = [
+        "[potential]\nname = \"exotic-oscillator\"\nalpha = 1e-50\nk = 1e50\ngamma = 1e50\nphase = 1e50\n",
+        "[potential]\nname = \"exotic-oscillator\"\nalpha = 1e50\nk = -1e50\ngamma = 0\nphase = 1e-15\n",
+        "[potential]\nname = \"exotic-oscillator\"\nalpha = 1e-50\nk = 0\n",
+        "[potential]\nU = [[\"x^2 + 0.1*x^4\", \"g*exp(-x^2)\"], [\"g*exp(-x^2)\", \"(x - 0.5)^2 + 1\"]]\ng = 1e300\n",
+    ];
+    for (k, text) in cases.iter().enumerate() {
+        let f = write(dir.path(), &format!("p{k}.toml"), text);
+        for extra in [&[][..], &["--json"][..]] {
+            let mut args = vec!["eigen", f.to_str().unwrap(), "--count", "4"];
+            args.extend_from_slice(extra);
+            let o = run(&args);
+            let stdout = String::from_utf8_lossy(&o.stdout);
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            assert!(
+                !stdout.contains("NaN") && !stdout.contains("inf"),
+                "{stdout}"
+            );
+            assert!(!stdout.contains("\"lambda\":null") && !stdout.contains("\"error\":null"));
+            assert!(!stderr.contains("NaN"), "{stderr}");
+            if o.status.code() != Some(0) {
+                assert_user_error(o.status.code().unwrap_or(-1), &stderr, &[]);
+            }
+        }
+        if k == 3 {
+            let o = run(&["eigen", f.to_str().unwrap()]);
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            assert_user_error(
+                o.status.code().unwrap_or(-1),
+                &stderr,
+                &["level 1", "rescale"],
+            );
+        }
+    }
+}

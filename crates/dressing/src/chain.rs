@@ -44,6 +44,16 @@ pub enum ChainError {
         /// The dimension set by C.
         d: usize,
     },
+    /// A state of the period-N chain (fbx) with another number of matrices than N.
+    #[error("the chain has period {period}, so it needs {period} matrices {name}, found {got}")]
+    MatrixCount {
+        /// Which matrices (F or B).
+        name: &'static str,
+        /// How many were given.
+        got: usize,
+        /// The period N.
+        period: usize,
+    },
     /// A parameter or entry is not a finite number.
     #[error("{0} is not finite")]
     NonFinite(&'static str),
@@ -484,13 +494,41 @@ impl PeriodicChain {
         self.c.nrows()
     }
 
-    /// Pack `(F_1..F_N, B_1..B_N)` into a real vector (each as in [`ChainState::pack`]).
+    /// Pack `(F_1..F_N, B_1..B_N)` of (fbx) into a real vector (each as in
+    /// [`ChainState::pack`]); the lengths and shapes are not checked (a wrong state gives a
+    /// vector that [`PeriodicChain::try_unpack`] and the solvers refuse, or that reads as
+    /// another state): [`PeriodicChain::try_pack`] checks them.
     pub fn pack(&self, fs: &[CMat], bs: &[CMat]) -> Vec<f64> {
         let mut y = Vec::with_capacity(4 * self.n * self.dim() * self.dim());
         for m in fs.iter().chain(bs) {
             pack_matrix(m, &mut y);
         }
         y
+    }
+
+    /// [`PeriodicChain::pack`] of a state of (fbx) whose lengths and shapes are checked first:
+    /// N matrices F and N matrices B ([`ChainError::MatrixCount`] otherwise), each d×d
+    /// ([`ChainError::Shape`] otherwise).
+    pub fn try_pack(&self, fs: &[CMat], bs: &[CMat]) -> Result<Vec<f64>, ChainError> {
+        let d = self.dim();
+        for (ms, name) in [(fs, "F"), (bs, "B")] {
+            if ms.len() != self.n {
+                return Err(ChainError::MatrixCount {
+                    name,
+                    got: ms.len(),
+                    period: self.n,
+                });
+            }
+            if let Some(m) = ms.iter().find(|m| m.nrows() != d || m.ncols() != d) {
+                return Err(ChainError::Shape {
+                    name,
+                    rows: m.nrows(),
+                    cols: m.ncols(),
+                    d,
+                });
+            }
+        }
+        Ok(self.pack(fs, bs))
     }
 
     /// Inverse of [`PeriodicChain::pack`]: `y` must have 4Nd² entries

@@ -275,8 +275,11 @@ impl Top {
         d * (d - 1) / 2 + d * (d + 1) / 2 + if self.with_frame { d * d } else { 0 }
     }
 
-    /// Pack a state into coordinates (Ω_ij for i < j, P_ij for i ≤ j, then g).
+    /// Pack a state of (Bog2) into coordinates (Ω_ij for i < j, P_ij for i ≤ j, then g).
     /// If the frame is carried and `s.g` is `None`, g starts at the identity.
+    ///
+    /// # Panics
+    /// If Ω, P or g is not d×d; [`Top::try_pack`] returns the error instead.
     pub fn pack(&self, s: &TopState) -> Vec<f64> {
         let d = self.dim();
         let mut y = Vec::with_capacity(self.packed_len());
@@ -299,6 +302,27 @@ impl Top {
             }
         }
         y
+    }
+
+    /// [`Top::pack`] of a state of (Bog2) whose shapes are checked first: Ω, P and g (if
+    /// given) must be d×d ([`TopError::Shape`] otherwise).
+    pub fn try_pack(&self, s: &TopState) -> Result<Vec<f64>, TopError> {
+        let d = self.dim();
+        for (m, name) in [
+            (Some(&s.omega), "Omega"),
+            (Some(&s.p), "P"),
+            (s.g.as_ref(), "g"),
+        ] {
+            if let Some(m) = m.filter(|m| m.nrows() != d || m.ncols() != d) {
+                return Err(TopError::Shape {
+                    name,
+                    rows: m.nrows(),
+                    cols: m.ncols(),
+                    d,
+                });
+            }
+        }
+        Ok(self.pack(s))
     }
 
     /// Inverse of [`Top::pack`]: `y` must have [`Top::packed_len`] entries

@@ -154,13 +154,14 @@ pub enum RunSpecError {
     },
     /// An invariant of the initial state is not a finite number.
     #[error(
-        "the invariant {name} of the initial state is {value} in double precision: the state \
-         is too large for it (a power of the state overflows); rescale the state"
+        "the invariant {name} of the initial state is not a finite number in double \
+         precision: the state is too large for it (a power of the state overflows); rescale \
+         the state"
     )]
     InvariantOverflow {
         /// The invariant.
         name: String,
-        /// Its value (infinite or NaN).
+        /// Its value as computed (infinite or NaN; not in the message).
         value: String,
     },
 }

@@ -607,3 +607,115 @@ fn unpacking_a_state_of_the_wrong_length_is_an_error() {
     assert!(sat.try_unpack(&[0.0; 5]).is_err());
     assert!(sat.try_unpack(&[0.0; 6]).is_ok());
 }
+
+#[test]
+fn wrong_lengths_and_shapes_at_the_public_entry_points_are_errors() {
+    use dressing::linalg::CMat;
+    use dressing::ode::{Control, Dop853, Dop853Options};
+    use dressing::splitting::{ChainIsospectral, IsospectralOrder, SplittingOrder, TopSplitting};
+    use dressing::top::{RMat, TopState};
+    let zero = num_complex::Complex64::new(0.0, 0.0);
+    // packing: a state of the wrong shape is an error, not an index out of bounds
+    let top = dressing::Top::new(vec![1.0, 2.0, 3.0], true).unwrap();
+    let good = TopState {
+        omega: RMat::zeros(3, 3),
+        p: RMat::identity(3, 3),
+        g: None,
+    };
+    assert_eq!(top.try_pack(&good).unwrap(), top.pack(&good));
+    for (bad, name) in [
+        (
+            TopState {
+                omega: RMat::zeros(2, 2),
+                ..good.clone()
+            },
+            "Omega",
+        ),
+        (
+            TopState {
+                p: RMat::identity(3, 2),
+                ..good.clone()
+            },
+            "P",
+        ),
+        (
+            TopState {
+                g: Some(RMat::identity(4, 4)),
+                ..good.clone()
+            },
+            "g",
+        ),
+    ] {
+        match top.try_pack(&bad) {
+            Err(dressing::top::TopError::Shape { name: n, d: 3, .. }) => assert_eq!(n, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+    let pc = dressing::PeriodicChain::new(CMat::identity(2, 2), zero, 3).unwrap();
+    let m = CMat::identity(2, 2);
+    let y = pc.try_pack(
+        &[m.clone(), m.clone(), m.clone()],
+        &[m.clone(), m.clone(), m.clone()],
+    );
+    assert_eq!(y.unwrap().len(), 48);
+    let e = pc
+        .try_pack(std::slice::from_ref(&m), &[m.clone(), m.clone(), m.clone()])
+        .unwrap_err();
+    assert!(e.to_string().contains("period 3"), "{e}");
+    let e = pc
+        .try_pack(
+            &[m.clone(), m.clone(), m.clone()],
+            &[m.clone(), m.clone(), CMat::identity(3, 3)],
+        )
+        .unwrap_err();
+    assert!(
+        matches!(e, dressing::chain::ChainError::Shape { name: "B", .. }),
+        "{e:?}"
+    );
+    // the right-hand sides OdeSystem::rhs take slices of length dim(): every solver checks
+    // the initial state's length before calling them
+    let mut sys = top.clone();
+    let short = vec![0.0; sys.dim() - 1];
+    let mut solver = Dop853::new(Dop853Options::default());
+    let e = solver
+        .solve(&mut sys, 0.0, &short, 1.0, &mut [], |_| Control::Continue)
+        .unwrap_err();
+    assert!(e.to_string().contains("length"), "{e}");
+    let e = solver
+        .solve_fixed(&mut sys, 0.0, &short, 1.0, 10, &mut [], |_| {
+            Control::Continue
+        })
+        .unwrap_err();
+    assert!(e.to_string().contains("length"), "{e}");
+    let e = dressing::ode::rk4::rk4(&mut sys, 0.0, &short, 1.0, 10, |_, _| Control::Continue);
+    assert!(e.unwrap_err().to_string().contains("length"));
+    let mut sp = TopSplitting::new(vec![1.0, 2.0, 3.0], SplittingOrder::ALL[0], true).unwrap();
+    let e = sp.integrate(&short, 0.0, 0.01, 10, |_, _, _| Control::Continue);
+    assert!(e.is_err());
+    let mut iso =
+        ChainIsospectral::new(CMat::identity(2, 2), zero, IsospectralOrder::Four).unwrap();
+    let e = iso.integrate(&[0.0; 15], 0.0, 0.01, 10, |_, _, _| Control::Continue);
+    assert!(e.is_err());
+    // sizes: no samples, no levels
+    let spec = match from_toml("[potential]\nname = \"pseudo-mathieu\"\nA = 3\n")
+        .unwrap()
+        .system
+    {
+        System::Potential(s) => s,
+        _ => unreachable!(),
+    };
+    let dt = dressing::DarbouxTransform::below_spectrum(spec.potential.clone(), -50.0).unwrap();
+    assert!(dt.tabulate(0).is_err());
+    let osc = match from_toml("[potential]\nname = \"exotic-oscillator\"\nalpha = 1\nk = 0.5\n")
+        .unwrap()
+        .system
+    {
+        System::Potential(s) => s,
+        _ => unreachable!(),
+    };
+    assert!(matches!(
+        dressing::levels(&osc, 0),
+        Err(dressing::spectral::discrete::DiscreteError::ZeroCount)
+    ));
+    assert!(dressing::levels(&osc, usize::MAX).is_err());
+}

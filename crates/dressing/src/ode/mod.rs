@@ -25,6 +25,12 @@ pub trait OdeSystem {
     /// The dimension `n` of the state vector.
     fn dim(&self) -> usize;
     /// Writes `f(x, y)` into `dy`; both slices have length [`OdeSystem::dim`].
+    ///
+    /// # Panics
+    /// The systems of the library may panic on slices of another length. The solvers
+    /// ([`Dop853`], [`rk4::rk4`], the splittings and [`crate::trajectory::run`]) check the
+    /// length of the initial state before the first call ([`OdeError::InvalidOption`]), so
+    /// only a direct call can pass other lengths.
     fn rhs(&mut self, x: f64, y: &[f64], dy: &mut [f64]);
 }
 

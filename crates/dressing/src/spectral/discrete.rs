@@ -65,8 +65,9 @@ pub enum DiscreteError {
     Dimension(#[from] crate::spectral::potential::DimensionError),
     /// A level came out non-finite (an overflow of the matrices for extreme parameters).
     #[error(
-        "level {level} came out as {value} (the Galerkin matrices overflow for these \
-         parameters); rescale the potential"
+        "level {} is not a finite number (the Galerkin matrices overflow for these \
+         parameters); rescale the potential",
+        .level + 1
     )]
     NonFiniteLevel {
         /// Index (0-based) of the level.
