@@ -19,6 +19,7 @@ mod kdv;
 mod load;
 mod potential;
 mod schema;
+mod shape;
 
 pub use expr::{fix_unary_minus, ExprPotential};
 pub use kdv::{kdv_from_toml, KdvInput};
