@@ -335,6 +335,12 @@ fn summary_json(run: &Simulation, elapsed: f64, args: &SimulateArgs) -> serde_js
         "output": args.out.as_ref().map(|p| p.display().to_string()),
         "plot": args.plot.as_ref().map(|p| p.display().to_string()),
         "elapsed_s": json_num(elapsed),
+        // the state at the last output point (x_reached), every digit, named as the CSV columns
+        "final_state": {
+            "x": traj.xs.last().copied().map(json_num),
+            "names": traj.coordinate_names,
+            "values": traj.states.last().map(|y| nums(y.clone())),
+        },
         "invariants": {
             "names": invariant_names(traj, complex),
             "initial": nums(invariant_values(&init, complex)),

@@ -239,6 +239,51 @@ fn past_poles_needs_a_chain_and_dop853() {
 }
 
 #[test]
+fn json_final_state_is_the_last_csv_row() {
+    // The summary's final state carries every digit: it must equal, bit for bit, the last
+    // row of the CSV (shortest round-trip numbers), with the same column names.
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("top.csv");
+    let problem = root().join("examples/top-3d.toml");
+    let v = run_json(&[
+        "simulate",
+        problem.to_str().unwrap(),
+        "--json",
+        "--x-end",
+        "3",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let last: Vec<f64> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    let fs = &v["final_state"];
+    assert_eq!(fs["x"].as_f64().unwrap(), 3.0);
+    assert_eq!(last[0], 3.0);
+    let names: Vec<&str> = fs["names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_str().unwrap())
+        .collect();
+    assert_eq!(names.len(), 9, "3 entries of Omega and 6 of P");
+    assert_eq!(names, header[1..10]);
+    let values: Vec<f64> = fs["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(values, last[1..10]);
+}
+
+#[test]
 fn text_summary_lists_invariants() {
     let (st, out, err) = simulate_text(CHAIN_OK, &[]);
     assert_eq!(st, 0, "{err}");
