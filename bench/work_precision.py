@@ -304,9 +304,11 @@ def plot(rows, path):
     }
     fig, ax = plt.subplots(figsize=(8.5, 6), dpi=130)
     for method, (color, marker, ls, lw) in style.items():
-        # joined in the order of their cost (the step or the tolerance), not of their error,
-        # which stops falling at the rounding floor
-        pts = sorted((r["wall"], r["error"]) for r in rows if r["method"] == method)
+        # joined in the order of their setting (from the loosest tolerance or the largest
+        # step), not of their error, which stops falling at the rounding floor
+        pts = [(r["wall"], r["error"]) for r in sorted(
+            (r for r in rows if r["method"] == method),
+            key=lambda r: -float(r["setting"].removeprefix("h=")))]
         if pts:
             ax.loglog([p[1] for p in pts], [p[0] * 1e3 for p in pts], color=color,
                       marker=marker, ls=ls, lw=lw, ms=6, label=method)

@@ -6,7 +6,7 @@
 
 use dressing::chain::{Chain, ChainState};
 use dressing::linalg::CMat;
-use dressing::ode::OdeSystem;
+use dressing::ode::{Control, Dop853, Dop853Options, OdeSystem};
 use dressing::top::{Top, TopState};
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
@@ -99,5 +99,34 @@ fn main() {
             11,
         );
         println!("| {name} | {:.3} µs |", t * 1e6);
+    }
+    let name = "dop853 step, 3-D top, rtol 1e-12";
+    if want(name) {
+        // examples/top-3d.toml over [0, 10]: 214 accepted steps, the stage sums, the error norm
+        // and the step control around 12 right-hand sides each (observer at step ends only)
+        let mut top = Top::new(vec![1.0, 2.0, 3.0], false).unwrap();
+        let y0 = [0.0, 1.0, 1.0, 8.0, 1.0, 2.0, 0.0, 1.0, -8.0];
+        let mut solver = Dop853::new(Dop853Options {
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..Dop853Options::default()
+        });
+        let steps = solver
+            .solve(&mut top, 0.0, &y0, 10.0, &mut [], |_| Control::Continue)
+            .unwrap()
+            .stats
+            .n_accepted;
+        let t = time_per_call(
+            || {
+                let out = solver
+                    .solve(&mut top, 0.0, black_box(&y0), 10.0, &mut [], |_| {
+                        Control::Continue
+                    })
+                    .unwrap();
+                black_box(&out);
+            },
+            11,
+        );
+        println!("| {name} | {:.3} µs |", t * 1e6 / steps as f64);
     }
 }

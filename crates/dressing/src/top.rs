@@ -426,20 +426,23 @@ fn unpack_coords(d: usize, y: &[f64], omega: &mut RMat, p: &mut RMat) {
 fn rhs_fixed<const D: usize>(j: &[f64], with_frame: bool, y: &[f64], dy: &mut [f64]) {
     let mut jj = [0.0; D];
     jj.copy_from_slice(&j[..D]);
+    // Ω and P take d(d − 1)/2 + d(d + 1)/2 = d² coordinates: with these lengths fixed, every
+    // index below is a constant after unrolling and no bounds check is left
+    let (yc, dyc) = (&y[..D * D], &mut dy[..D * D]);
     let mut om = [[0.0; D]; D];
     let mut p = [[0.0; D]; D];
     let mut n = 0;
     for i in 0..D {
         for k in i + 1..D {
-            om[i][k] = y[n];
-            om[k][i] = -y[n];
+            om[i][k] = yc[n];
+            om[k][i] = -yc[n];
             n += 1;
         }
     }
     for i in 0..D {
         for k in i..D {
-            p[i][k] = y[n];
-            p[k][i] = y[n];
+            p[i][k] = yc[n];
+            p[k][i] = yc[n];
             n += 1;
         }
     }
@@ -461,7 +464,7 @@ fn rhs_fixed<const D: usize>(j: &[f64], with_frame: bool, y: &[f64], dy: &mut [f
                 dm -= om[i][l] * m[l][k];
             }
             let dmik = dm - p[i][k] * (jj[k] - jj[i]);
-            dy[n] = dmik / (jj[i] + jj[k]);
+            dyc[n] = dmik / (jj[i] + jj[k]);
             n += 1;
         }
     }
@@ -474,7 +477,7 @@ fn rhs_fixed<const D: usize>(j: &[f64], with_frame: bool, y: &[f64], dy: &mut [f
             for l in 0..D {
                 dp -= om[i][l] * p[l][k];
             }
-            dy[n] = dp;
+            dyc[n] = dp;
             n += 1;
         }
     }

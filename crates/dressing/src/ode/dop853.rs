@@ -147,6 +147,8 @@ pub struct Dop853 {
     y: Vec<f64>,
     y_new: Vec<f64>,
     y_stage: Vec<f64>,
+    /// Σ b_j k_j of the step just computed, then its 3rd-order error estimate.
+    err3: Vec<f64>,
     /// Dense-output coefficients, vector `r` at `cont[r n .. (r + 1) n]`.
     cont: Vec<f64>,
     /// Interpolated state for events, and the final state of a stopped run.
@@ -166,6 +168,7 @@ impl Dop853 {
             y: Vec::new(),
             y_new: Vec::new(),
             y_stage: Vec::new(),
+            err3: Vec::new(),
             cont: Vec::new(),
             y_evt: Vec::new(),
             g_old: Vec::new(),
@@ -432,6 +435,7 @@ impl Dop853 {
         self.y.resize(n, 0.0);
         self.y_new.resize(n, 0.0);
         self.y_stage.resize(n, 0.0);
+        self.err3.resize(n, 0.0);
         self.cont.resize(N_CONT * n, 0.0);
         self.y_evt.resize(n, 0.0);
         self.g_old.resize(n_events, 0.0);
@@ -492,40 +496,39 @@ impl Dop853 {
             self.stage(sys, s, x, h, x_new);
         }
         stats.n_rhs += FSAL - 1;
-        let n = self.n;
-        for i in 0..n {
-            let mut acc = 0.0;
-            for &(j, b) in &B {
-                acc += b * self.k[j * n + i];
-            }
-            self.y_new[i] = self.y[i] + h * acc;
+        // Σ b_j k_j is kept in err3: the error estimate of error_norm starts from it
+        stage_sum(&mut self.err3, &self.k, &B, None);
+        for ((yn, &y), &acc) in self.y_new.iter_mut().zip(&self.y).zip(&self.err3) {
+            *yn = y + h * acc;
         }
         all_finite(&self.y_new)
     }
 
-    /// Hairer's error norm of the step just computed (≤ 1: accept); NaN or ∞ if something
-    /// is not finite.
-    fn error_norm(&self, h: f64) -> f64 {
+    /// Hairer's error norm of the step just computed by [`Dop853::stages`] (≤ 1: accept);
+    /// NaN or ∞ if something is not finite. Uses `y_stage` as scratch for the 5th-order
+    /// estimate.
+    fn error_norm(&mut self, h: f64) -> f64 {
         let n = self.n;
         let (rtol, atol) = (self.opts.rtol, self.opts.atol);
+        for &(j, b) in &BHH {
+            for (e, &kv) in self.err3.iter_mut().zip(&self.k[j * n..(j + 1) * n]) {
+                *e -= b * kv;
+            }
+        }
+        stage_sum(&mut self.y_stage, &self.k, &ER, None);
         let mut err5 = 0.0;
         let mut err3 = 0.0;
-        for i in 0..n {
+        for (((&y, &yn), &e3), &e5) in self
+            .y
+            .iter()
+            .zip(&self.y_new)
+            .zip(&self.err3)
+            .zip(&self.y_stage)
+        {
             // y and y_new are finite here, so sk is finite and ≥ 0.
-            let mut sk = atol + rtol * self.y[i].abs().max(self.y_new[i].abs());
+            let mut sk = atol + rtol * y.abs().max(yn.abs());
             if sk <= 0.0 {
                 sk = f64::MIN_POSITIVE;
-            }
-            let mut e3 = 0.0;
-            for &(j, b) in &B {
-                e3 += b * self.k[j * n + i];
-            }
-            for &(j, b) in &BHH {
-                e3 -= b * self.k[j * n + i];
-            }
-            let mut e5 = 0.0;
-            for &(j, e) in &ER {
-                e5 += e * self.k[j * n + i];
             }
             err3 += (e3 / sk) * (e3 / sk);
             err5 += (e5 / sk) * (e5 / sk);
@@ -745,15 +748,79 @@ fn stage_into<S: OdeSystem + ?Sized>(
     x_new: f64,
 ) {
     let n = y.len();
-    for i in 0..n {
-        let mut acc = 0.0;
-        for &(j, a) in A[s] {
-            acc += a * k[j * n + i];
-        }
-        y_stage[i] = y[i] + h * acc;
-    }
+    stage_sum(y_stage, k, A[s], Some((y, h)));
     let xs = if C[s] == 1.0 { x_new } else { x + C[s] * h };
     sys.rhs(xs, y_stage, &mut k[s * n..(s + 1) * n]);
+}
+
+/// `out = Σ c_j k_j` over the pairs `(j, c)` of `coef` (k_j the j-th row of `k`, of length
+/// `out.len()`), or `out = y + h Σ c_j k_j` with `base = Some((y, h))`. Each component sees
+/// the operations `0.0 + c_0 k_0 + c_1 k_1 + …` in that order (the bits of a plain
+/// componentwise sum). The common lengths of `coef` (all of DOP853's) run as one fused loop
+/// over the components with the number of terms known at compile time ([`stage_sum_fixed`]).
+#[inline]
+fn stage_sum(out: &mut [f64], k: &[f64], coef: &[(usize, f64)], base: Option<(&[f64], f64)>) {
+    match coef.len() {
+        1 => stage_sum_fixed::<1>(out, k, coef, base),
+        2 => stage_sum_fixed::<2>(out, k, coef, base),
+        3 => stage_sum_fixed::<3>(out, k, coef, base),
+        4 => stage_sum_fixed::<4>(out, k, coef, base),
+        5 => stage_sum_fixed::<5>(out, k, coef, base),
+        6 => stage_sum_fixed::<6>(out, k, coef, base),
+        7 => stage_sum_fixed::<7>(out, k, coef, base),
+        8 => stage_sum_fixed::<8>(out, k, coef, base),
+        9 => stage_sum_fixed::<9>(out, k, coef, base),
+        10 => stage_sum_fixed::<10>(out, k, coef, base),
+        _ => {
+            let n = out.len();
+            out.fill(0.0);
+            for &(j, c) in coef {
+                for (o, &kv) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
+                    *o += c * kv;
+                }
+            }
+            if let Some((y, h)) = base {
+                for (o, &yv) in out.iter_mut().zip(y) {
+                    *o = yv + h * *o;
+                }
+            }
+        }
+    }
+}
+
+/// [`stage_sum`] for `M` terms: the rows are sliced to the common length first, so the loop
+/// over the components carries no bounds checks and the `M` terms are unrolled.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // index loops over equal-length rows, checks hoisted
+fn stage_sum_fixed<const M: usize>(
+    out: &mut [f64],
+    k: &[f64],
+    coef: &[(usize, f64)],
+    base: Option<(&[f64], f64)>,
+) {
+    let n = out.len();
+    let c: [f64; M] = std::array::from_fn(|m| coef[m].1);
+    let rows: [&[f64]; M] = std::array::from_fn(|m| &k[coef[m].0 * n..][..n]);
+    let sum = |i: usize| {
+        let mut acc = 0.0;
+        for m in 0..M {
+            acc += c[m] * rows[m][i];
+        }
+        acc
+    };
+    match base {
+        Some((y, h)) => {
+            let y = &y[..n];
+            for i in 0..n {
+                out[i] = y[i] + h * sum(i);
+            }
+        }
+        None => {
+            for i in 0..n {
+                out[i] = sum(i);
+            }
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
