@@ -10,7 +10,8 @@ use num_complex::Complex64;
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
-/// The coefficients of one step size, per Fourier position.
+/// The coefficients of one step size, per Fourier position (`f2` holds twice Cox and
+/// Matthews' f₂, the factor with which it enters the step).
 #[derive(Debug, Clone)]
 struct Coefficients {
     e: Vec<Complex64>,
@@ -64,7 +65,7 @@ impl Coefficients {
             c.e2.push((z * 0.5).exp());
             c.q.push(q * s);
             c.f1.push(f1 * s);
-            c.f2.push(f2 * s);
+            c.f2.push(2.0 * (f2 * s));
             c.f3.push(f3 * s);
         }
         c
@@ -159,14 +160,15 @@ impl KdvSolver {
         })
     }
 
-    fn coefficients(&mut self, h: f64) -> &Coefficients {
-        if self.cache.len() > 64 {
-            self.cache.clear();
+    /// Compute and cache the coefficients of h if they are not cached.
+    fn prepare(&mut self, h: f64) {
+        if !self.cache.contains_key(&h.to_bits()) {
+            if self.cache.len() > 64 {
+                self.cache.clear();
+            }
+            let co = Coefficients::new(&self.rhs.linear, h);
+            self.cache.insert(h.to_bits(), co);
         }
-        let linear = &self.rhs.linear;
-        self.cache
-            .entry(h.to_bits())
-            .or_insert_with(|| Coefficients::new(linear, h))
     }
 
     /// One ETDRK4 step of size h, in place on the coefficients `y`.
@@ -181,49 +183,37 @@ impl KdvSolver {
             });
         }
         let n = self.rhs.linear.len();
-        self.coefficients(h);
-        let co = self.cache.get(&h.to_bits()).expect("just inserted").clone();
-        let mut nv = std::mem::take(&mut self.nv);
-        let mut na = std::mem::take(&mut self.na);
-        let mut nb = std::mem::take(&mut self.nb);
-        let mut nc = std::mem::take(&mut self.nc);
-        let mut a = std::mem::take(&mut self.a);
-        let mut b = std::mem::take(&mut self.b);
-        let mut c = std::mem::take(&mut self.c);
-        let result = (|| {
-            self.rhs.nonlinear(y, &mut nv)?;
-            for (i, (a, (y, nv))) in a.iter_mut().zip(y.iter().zip(&nv)).enumerate() {
-                let p = i % n;
-                *a = co.e2[p] * y + co.q[p] * nv;
+        self.prepare(h);
+        let co = &self.cache[&h.to_bits()];
+        let (nv, na, nb, nc) = (&mut self.nv, &mut self.na, &mut self.nb, &mut self.nc);
+        let (a, b, c) = (&mut self.a, &mut self.b, &mut self.c);
+        self.rhs.nonlinear(y, nv)?;
+        half_step(co, n, y, nv, a);
+        self.rhs.nonlinear(a, na)?;
+        half_step(co, n, y, na, b);
+        self.rhs.nonlinear(b, nb)?;
+        // per block of n coefficients (one matrix entry), position by position
+        for (cb, (ab, (nbb, nvb))) in c
+            .chunks_mut(n)
+            .zip(a.chunks(n).zip(nb.chunks(n).zip(nv.chunks(n))))
+        {
+            for (p, c) in cb.iter_mut().enumerate() {
+                *c = co.e2[p] * ab[p] + co.q[p] * (2.0 * nbb[p] - nvb[p]);
             }
-            self.rhs.nonlinear(&a, &mut na)?;
-            for (i, (b, (y, na))) in b.iter_mut().zip(y.iter().zip(&na)).enumerate() {
-                let p = i % n;
-                *b = co.e2[p] * y + co.q[p] * na;
+        }
+        self.rhs.nonlinear(c, nc)?;
+        for (yb, (((nv, na), nb), nc)) in y.chunks_mut(n).zip(
+            nv.chunks(n)
+                .zip(na.chunks(n))
+                .zip(nb.chunks(n))
+                .zip(nc.chunks(n)),
+        ) {
+            for (p, y) in yb.iter_mut().enumerate() {
+                *y =
+                    co.e[p] * *y + co.f1[p] * nv[p] + co.f2[p] * (na[p] + nb[p]) + co.f3[p] * nc[p];
             }
-            self.rhs.nonlinear(&b, &mut nb)?;
-            for (i, c) in c.iter_mut().enumerate() {
-                let p = i % n;
-                *c = co.e2[p] * a[i] + co.q[p] * (2.0 * nb[i] - nv[i]);
-            }
-            self.rhs.nonlinear(&c, &mut nc)?;
-            for (i, y) in y.iter_mut().enumerate() {
-                let p = i % n;
-                *y = co.e[p] * *y
-                    + co.f1[p] * nv[i]
-                    + 2.0 * co.f2[p] * (na[i] + nb[i])
-                    + co.f3[p] * nc[i];
-            }
-            Ok(())
-        })();
-        self.nv = nv;
-        self.na = na;
-        self.nb = nb;
-        self.nc = nc;
-        self.a = a;
-        self.b = b;
-        self.c = c;
-        result
+        }
+        Ok(())
     }
 
     /// Integrate from `initial` (at t = 0) through the increasing times `times` (each > 0),
@@ -378,6 +368,22 @@ impl KdvSolver {
             });
         }
         Ok(run)
+    }
+}
+
+/// `out = e^{h𝓛/2} y + h φ₁(h𝓛/2) 𝓝`, position by position in each block of n (the stages
+/// a and b of the step).
+fn half_step(
+    co: &Coefficients,
+    n: usize,
+    y: &[Complex64],
+    nl: &[Complex64],
+    out: &mut [Complex64],
+) {
+    for (ob, (yb, nb)) in out.chunks_mut(n).zip(y.chunks(n).zip(nl.chunks(n))) {
+        for (((o, y), nl), (e2, q)) in ob.iter_mut().zip(yb).zip(nb).zip(co.e2.iter().zip(&co.q)) {
+            *o = e2 * y + q * nl;
+        }
     }
 }
 

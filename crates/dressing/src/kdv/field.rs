@@ -115,6 +115,32 @@ impl Grid {
         self.inverse.process(data);
     }
 
+    /// The length of the scratch buffer that [`Grid::fft_with`] needs.
+    pub(crate) fn scratch_len(&self) -> usize {
+        self.forward
+            .get_inplace_scratch_len()
+            .max(self.inverse.get_inplace_scratch_len())
+    }
+
+    /// The unnormalised FFT (forward: samples → n·coefficients, as [`Grid::to_fourier`]
+    /// without the 1/n; inverse: as [`Grid::to_physical`]) of each block of n values, in
+    /// place, with a caller's scratch of at least [`Grid::scratch_len`] values (no
+    /// allocation).
+    pub(crate) fn fft_with(
+        &self,
+        forward: bool,
+        data: &mut [Complex64],
+        scratch: &mut [Complex64],
+    ) {
+        let fft = if forward {
+            &self.forward
+        } else {
+            &self.inverse
+        };
+        let len = fft.get_inplace_scratch_len();
+        fft.process_with_scratch(data, &mut scratch[..len]);
+    }
+
     /// Multiply each block of coefficients by `(iκ)^k` (the k-th derivative).
     pub fn differentiate(&self, data: &mut [Complex64], k: u32) {
         if k == 0 {

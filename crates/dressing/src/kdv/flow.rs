@@ -40,7 +40,6 @@ impl Flow {
 pub(crate) struct Rhs {
     grid: Grid,
     d: usize,
-    kind: FieldKind,
     op: Op,
     /// 𝓛 per Fourier position (the same for every entry).
     pub(crate) linear: Vec<Complex64>,
@@ -48,16 +47,51 @@ pub(crate) struct Rhs {
     acc: Vec<Complex64>,
     tmp: Vec<Complex64>,
     tmp2: Vec<Complex64>,
+    /// FFT scratch (no allocation per evaluation).
+    scratch: Vec<Complex64>,
 }
 
 #[derive(Debug, Clone)]
 enum Op {
+    /// A differential polynomial: its letters (derivative orders), the factor that makes
+    /// each letter from the coefficients, the words with their coefficients, and the factor
+    /// per Fourier position that turns the FFT of the product into the dealiased 𝓝
+    /// (1/n, then D and 2 for a potential, times 0 on the modes |m| > n/3).
     Local {
         orders: Vec<u8>,
+        letter_factors: Vec<Factor>,
         terms: Vec<(Vec<usize>, f64)>,
+        out_factor: Vec<Complex64>,
     },
     Commutator(CMat),
     Nonlocal(CMat),
+}
+
+/// A multiplier of Fourier coefficients: a number, or one value per position.
+#[derive(Debug, Clone)]
+enum Factor {
+    Scalar(f64),
+    PerMode(Vec<Complex64>),
+}
+
+impl Factor {
+    /// `dst = factor · src` for each block of n coefficients.
+    fn apply(&self, n: usize, src: &[Complex64], dst: &mut [Complex64]) {
+        match self {
+            Factor::Scalar(f) => {
+                for (d, s) in dst.iter_mut().zip(src) {
+                    *d = s * *f;
+                }
+            }
+            Factor::PerMode(t) => {
+                for (db, sb) in dst.chunks_mut(n).zip(src.chunks(n)) {
+                    for ((d, s), f) in db.iter_mut().zip(sb).zip(t) {
+                        *d = s * f;
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// Pointwise matrix product `out = a·b` of entry-major fields (n points per entry).
@@ -71,6 +105,40 @@ fn mul_points(d: usize, n: usize, a: &[Complex64], b: &[Complex64], out: &mut [C
                 let o = &mut out[(i * d + j) * n..(i * d + j + 1) * n];
                 for ((o, x), y) in o.iter_mut().zip(ab).zip(bb) {
                     *o += x * y;
+                }
+            }
+        }
+    }
+}
+
+/// Pointwise `out += c·(a·b)` of entry-major fields (n points per entry): the sums of
+/// [`mul_points`] in the same order, on a stack buffer per chunk of points, so that `out`
+/// is read and written once.
+fn mul_points_acc(
+    d: usize,
+    n: usize,
+    a: &[Complex64],
+    b: &[Complex64],
+    c: f64,
+    out: &mut [Complex64],
+) {
+    const CHUNK: usize = 64;
+    for i in 0..d {
+        for j in 0..d {
+            let o = &mut out[(i * d + j) * n..(i * d + j + 1) * n];
+            for (q, oc) in o.chunks_mut(CHUNK).enumerate() {
+                let mut s = [Complex64::new(0.0, 0.0); CHUNK];
+                let s = &mut s[..oc.len()];
+                let at = q * CHUNK;
+                for k in 0..d {
+                    let ab = &a[(i * d + k) * n + at..][..oc.len()];
+                    let bb = &b[(k * d + j) * n + at..][..oc.len()];
+                    for ((s, x), y) in s.iter_mut().zip(ab).zip(bb) {
+                        *s += x * y;
+                    }
+                }
+                for (o, s) in oc.iter_mut().zip(s.iter()) {
+                    *o += s * c;
                 }
             }
         }
@@ -124,6 +192,7 @@ impl Rhs {
                     return Err(KdvError::FlowOrder(*k));
                 }
                 let p: DiffPoly = symbolic::flow(*k)?;
+                let potential = kind == FieldKind::Potential;
                 let lead = vec![(2 * k - 1) as u8];
                 let mut orders: Vec<u8> = Vec::new();
                 let mut terms = Vec::new();
@@ -152,7 +221,50 @@ impl Rhs {
                     .iter()
                     .map(|&kap| Complex64::new(0.0, kap).powu((2 * k - 1) as u32))
                     .collect();
-                (Op::Local { orders, terms }, lin)
+                // a letter of order l is D^l V, or D^(l−1) U/2 for a potential (l ≥ 1)
+                let letter_factors = orders
+                    .iter()
+                    .map(|&l| {
+                        let (e, f) = if potential {
+                            (l as u32 - 1, 0.5)
+                        } else {
+                            (l as u32, 1.0)
+                        };
+                        if e == 0 {
+                            Factor::Scalar(f)
+                        } else {
+                            Factor::PerMode(
+                                grid.kappa()
+                                    .iter()
+                                    .map(|&kap| Complex64::new(0.0, kap).powu(e) * f)
+                                    .collect(),
+                            )
+                        }
+                    })
+                    .collect();
+                // U_t = 2D P_k for a potential; 1/n normalises the FFT
+                let s = 1.0 / n as f64;
+                let cut = n / 3;
+                let out_factor = (0..n)
+                    .map(|p| {
+                        if grid.mode(p).unsigned_abs() as usize > cut {
+                            Complex64::new(0.0, 0.0)
+                        } else if potential {
+                            Complex64::new(0.0, 2.0 * s * grid.kappa()[p])
+                        } else {
+                            Complex64::new(s, 0.0)
+                        }
+                    })
+                    .collect();
+                (
+                    Op::Local {
+                        orders,
+                        letter_factors,
+                        terms,
+                        out_factor,
+                    },
+                    lin,
+                )
             }
             Flow::Commutator(c) => {
                 check_c(c)?;
@@ -173,14 +285,23 @@ impl Rhs {
         Ok(Rhs {
             grid: grid.clone(),
             d,
-            kind,
             op,
             linear,
             letters: vec![vec![Complex64::new(0.0, 0.0); size]; nletters],
             acc: vec![Complex64::new(0.0, 0.0); size],
             tmp: vec![Complex64::new(0.0, 0.0); size],
             tmp2: vec![Complex64::new(0.0, 0.0); size],
+            scratch: vec![Complex64::new(0.0, 0.0); grid.scratch_len()],
         })
+    }
+
+    /// [`Grid::to_fourier`] of every block, with an FFT scratch.
+    fn to_fourier(grid: &Grid, scratch: &mut [Complex64], data: &mut [Complex64]) {
+        grid.fft_with(true, data, scratch);
+        let s = 1.0 / grid.points() as f64;
+        for z in data.iter_mut() {
+            *z *= s;
+        }
     }
 
     /// `out = 𝓝(y)` in Fourier space (dealiased).
@@ -191,47 +312,54 @@ impl Rhs {
     ) -> Result<(), KdvError> {
         let (d, n) = (self.d, self.grid.points());
         match &self.op {
-            Op::Local { orders, terms } => {
+            Op::Local {
+                letter_factors,
+                terms,
+                out_factor,
+                ..
+            } => {
                 if terms.is_empty() {
                     out.fill(Complex64::new(0.0, 0.0));
                     return Ok(());
                 }
-                for (buf, &k) in self.letters.iter_mut().zip(orders.iter()) {
-                    buf.copy_from_slice(y);
-                    match self.kind {
-                        FieldKind::V => self.grid.differentiate(buf, k as u32),
-                        FieldKind::Potential => {
-                            self.grid.differentiate(buf, k as u32 - 1);
-                            for z in buf.iter_mut() {
-                                *z *= 0.5;
+                for (buf, f) in self.letters.iter_mut().zip(letter_factors) {
+                    f.apply(n, y, buf);
+                    self.grid.fft_with(false, buf, &mut self.scratch);
+                }
+                out.fill(Complex64::new(0.0, 0.0));
+                for (word, c) in terms {
+                    match word[..] {
+                        [a] => {
+                            for (o, t) in out.iter_mut().zip(&self.letters[a]) {
+                                *o += t * *c;
                             }
                         }
-                    }
-                    for block in buf.chunks_mut(n) {
-                        self.grid.to_physical(block);
-                    }
-                }
-                self.acc.fill(Complex64::new(0.0, 0.0));
-                for (word, c) in terms {
-                    self.tmp.copy_from_slice(&self.letters[word[0]]);
-                    for &l in &word[1..] {
-                        mul_points(d, n, &self.tmp, &self.letters[l], &mut self.tmp2);
-                        std::mem::swap(&mut self.tmp, &mut self.tmp2);
-                    }
-                    for (a, t) in self.acc.iter_mut().zip(&self.tmp) {
-                        *a += t * *c;
+                        [a, b] => mul_points_acc(d, n, &self.letters[a], &self.letters[b], *c, out),
+                        [a, b, .., z] => {
+                            mul_points(d, n, &self.letters[a], &self.letters[b], &mut self.tmp);
+                            for &l in &word[2..word.len() - 1] {
+                                mul_points(d, n, &self.tmp, &self.letters[l], &mut self.tmp2);
+                                std::mem::swap(&mut self.tmp, &mut self.tmp2);
+                            }
+                            mul_points_acc(d, n, &self.tmp, &self.letters[z], *c, out);
+                        }
+                        [] => unreachable!("the flows have no constant term"),
                     }
                 }
-                out.copy_from_slice(&self.acc);
+                self.grid.fft_with(true, out, &mut self.scratch);
+                // normalise, differentiate, dealias; 0·x is ±0 exactly when x is finite
+                let mut bad = 0.0;
                 for block in out.chunks_mut(n) {
-                    self.grid.to_fourier(block);
-                }
-                if self.kind == FieldKind::Potential {
-                    self.grid.differentiate(out, 1);
-                    for z in out.iter_mut() {
-                        *z *= 2.0;
+                    for (z, f) in block.iter_mut().zip(out_factor) {
+                        *z *= f;
+                        bad += z.re * 0.0 + z.im * 0.0;
                     }
                 }
+                return if bad == 0.0 {
+                    Ok(())
+                } else {
+                    Err(KdvError::BlowUp)
+                };
             }
             Op::Commutator(c) => {
                 with_constant(d, n, y, c, 1.0, out);
@@ -243,9 +371,8 @@ impl Rhs {
                 v.copy_from_slice(y);
                 vx.copy_from_slice(y);
                 self.grid.differentiate(vx, 1);
-                for block in v.chunks_mut(n).chain(vx.chunks_mut(n)) {
-                    self.grid.to_physical(block);
-                }
+                self.grid.fft_with(false, v, &mut self.scratch);
+                self.grid.fft_with(false, vx, &mut self.scratch);
                 // W_x = [V, V_x]: its mean must commute with C for a periodic flow
                 mul_points(d, n, v, vx, &mut self.tmp);
                 mul_points(d, n, vx, v, &mut self.tmp2);
@@ -253,9 +380,7 @@ impl Rhs {
                     *a -= b;
                 }
                 w.copy_from_slice(&self.tmp);
-                for block in w.chunks_mut(n) {
-                    self.grid.to_fourier(block);
-                }
+                Self::to_fourier(&self.grid, &mut self.scratch, w);
                 let mean = CMat::from_fn(d, d, |i, j| w[(i * d + j) * n]);
                 let drift = &mean * c - c * &mean;
                 let scale = (mean.norm() * c.norm()).max(f64::MIN_POSITIVE);
@@ -266,7 +391,7 @@ impl Rhs {
                         size,
                     });
                 }
-                for (block, _) in w.chunks_mut(n).zip(0..) {
+                for block in w.chunks_mut(n) {
                     for (z, &kap) in block.iter_mut().zip(self.grid.kappa()) {
                         *z = if kap == 0.0 {
                             Complex64::new(0.0, 0.0)
@@ -274,8 +399,8 @@ impl Rhs {
                             *z / Complex64::new(0.0, kap)
                         };
                     }
-                    self.grid.to_physical(block);
                 }
+                self.grid.fft_with(false, w, &mut self.scratch);
                 // acc = {V_x, C} − [V, [V, C]] + [W, C]
                 with_constant(d, n, vx, c, -1.0, &mut self.acc);
                 with_constant(d, n, v, c, 1.0, &mut self.tmp); // [V, C]
@@ -292,9 +417,7 @@ impl Rhs {
                     *a += b;
                 }
                 out.copy_from_slice(&self.acc);
-                for block in out.chunks_mut(n) {
-                    self.grid.to_fourier(block);
-                }
+                Self::to_fourier(&self.grid, &mut self.scratch, out);
             }
         }
         self.grid.dealias(out);
@@ -302,5 +425,98 @@ impl Rhs {
             return Err(KdvError::BlowUp);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kdv::field::PeriodicField;
+
+    /// 𝓝 by the definition, point by point with matrix products: the terms of P_k other than
+    /// the leading one, each word a product of the samples of its letters (D^l V, or
+    /// D^(l−1) U/2 for a potential), then to Fourier, 2D for a potential, the 2/3 rule.
+    fn reference(field: &PeriodicField, k: usize) -> Vec<Complex64> {
+        let (grid, d) = (field.grid().clone(), field.dim());
+        let potential = field.kind() == FieldKind::Potential;
+        let lead = vec![(2 * k - 1) as u8];
+        let letter = |l: u8| {
+            field
+                .derivative(if potential { l as u32 - 1 } else { l as u32 })
+                .samples()
+        };
+        let p = symbolic::flow(k).unwrap();
+        let mut sum = vec![CMat::zeros(d, d); grid.points()];
+        for (w, c) in p.terms() {
+            if *w == lead {
+                continue;
+            }
+            let samples: Vec<Vec<CMat>> = w.iter().map(|&l| letter(l)).collect();
+            for (pt, s) in sum.iter_mut().enumerate() {
+                let mut m = samples[0][pt].clone();
+                if potential {
+                    m *= Complex64::new(0.5, 0.0);
+                }
+                for f in &samples[1..] {
+                    let mut x = f[pt].clone();
+                    if potential {
+                        x *= Complex64::new(0.5, 0.0);
+                    }
+                    m = &m * x;
+                }
+                *s += m * Complex64::new(c.to_f64(), 0.0);
+            }
+        }
+        let mut out = PeriodicField::from_samples(grid.clone(), field.kind(), &sum).unwrap();
+        if potential {
+            out = out.derivative(1);
+        }
+        let mut hat = out.coefficients().to_vec();
+        if potential {
+            hat.iter_mut().for_each(|z| *z *= 2.0);
+        }
+        grid.dealias(&mut hat);
+        hat
+    }
+
+    #[test]
+    fn nonlinear_part_agrees_with_pointwise_products() {
+        let grid = Grid::new(64, 5.0).unwrap();
+        for (kind, k, d) in [
+            (FieldKind::Potential, 2, 2),
+            (FieldKind::Potential, 3, 3),
+            (FieldKind::V, 2, 2),
+            (FieldKind::V, 3, 2),
+        ] {
+            let field = PeriodicField::from_fn(grid.clone(), d, kind, |x, m| {
+                let w = 2.0 * std::f64::consts::PI * x / 5.0;
+                for i in 0..d {
+                    for j in 0..d {
+                        let (a, b) = (i as f64 + 1.0, j as f64 + 0.5);
+                        m[(i, j)] = Complex64::new(
+                            0.7 * (w * a).cos() + 0.3 * (2.0 * w + b).sin(),
+                            0.2 * (w + a * b).sin(),
+                        );
+                    }
+                }
+            })
+            .unwrap();
+            let mut rhs = Rhs::new(&grid, d, kind, &Flow::Hierarchy(k)).unwrap();
+            let mut out = vec![Complex64::new(0.0, 0.0); field.coefficients().len()];
+            rhs.nonlinear(field.coefficients(), &mut out).unwrap();
+            let want = reference(&field, k);
+            let scale = want.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            let err = out
+                .iter()
+                .zip(&want)
+                .map(|(a, b)| (a - b).norm())
+                .fold(0.0, f64::max);
+            // the same sums in another order and with other FFT roundings: a few hundred
+            // ulps of the largest coefficient for products of up to 3 letters and 64 modes
+            assert!(
+                scale > 0.1 && err <= 1e-13 * scale,
+                "{kind:?} t{k} d={d}: {err:e} of {scale:e}"
+            );
+        }
     }
 }
