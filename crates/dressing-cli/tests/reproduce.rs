@@ -151,7 +151,8 @@ fn report_renders_in_chromium() {
         let target = l.strip_prefix('#').expect("an in-page link");
         assert!(ids.iter().any(|i| i == target), "link {l} has no target");
     }
-    // every figure has a caption naming the paper's figure, after its picture
+    // every figure has a caption naming the paper's figure (or saying it is not one), after
+    // its picture
     let figures: Vec<&str> = dom
         .split("<figure")
         .skip(1)
@@ -161,8 +162,10 @@ fn report_renders_in_chromium() {
     for f in &figures {
         let cap = f.find("<figcaption>").expect("a caption");
         assert!(f.find("<svg").is_some_and(|s| s < cap) || f.find("<img").is_some_and(|s| s < cap));
+        // a figure of the paper names its number; one drawn for a section says it is not
         assert!(
-            f[cap..].contains("of the paper (arXiv:2504.16701v2)"),
+            f[cap..].contains("of the paper (arXiv:2504.16701v2)")
+                || f[cap..].contains("(not in arXiv:2504.16701v2)"),
             "caption: {}",
             &f[cap..]
         );

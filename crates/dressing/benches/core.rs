@@ -7,6 +7,7 @@
 use dressing::chain::{Chain, ChainState};
 use dressing::linalg::CMat;
 use dressing::ode::{Control, Dop853, Dop853Options, OdeSystem};
+use dressing::satellite::Satellite;
 use dressing::top::{Top, TopState};
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
@@ -99,6 +100,40 @@ fn main() {
             11,
         );
         println!("| {name} | {:.3} µs |", t * 1e6);
+    }
+    for masses in [1usize, 3] {
+        // (Bel): the allocation-free right-hand side against the typed form it replaces
+        let sat = Satellite::new([1.0, 2.0, 3.5], vec![1.0; masses]).unwrap();
+        let mut y = vec![0.3, -0.2, 0.5];
+        for a in 0..masses {
+            let v = [1.0 + a as f64, -0.5, 0.2 * a as f64];
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            y.extend(v.iter().map(|x| x / n));
+        }
+        let mut dy = vec![0.0; y.len()];
+        let name = format!("satellite rhs, {masses} masses");
+        if want(&name) {
+            let mut s = sat.clone();
+            let t = time_per_call(
+                || {
+                    s.rhs(0.0, black_box(&y), &mut dy);
+                    black_box(&dy);
+                },
+                11,
+            );
+            println!("| {name} | {:.3} µs |", t * 1e6);
+        }
+        let name = format!("satellite typed derivative, {masses} masses");
+        if want(&name) {
+            let t = time_per_call(
+                || {
+                    let st = sat.try_unpack(black_box(&y)).unwrap();
+                    black_box(sat.pack(&sat.derivative(&st)));
+                },
+                11,
+            );
+            println!("| {name} | {:.3} µs |", t * 1e6);
+        }
     }
     let name = "dop853 step, 3-D top, rtol 1e-12";
     if want(name) {

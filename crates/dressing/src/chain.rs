@@ -269,14 +269,27 @@ fn fbtop_rhs_fixed<const D: usize>(
     }
     let mut x = [zero; 9];
     solver.solve_small::<D>(&r[..D * D], &mut x[..D * D]);
+    write_derivative::<D, D>(|i, j| x[j * D + i], &b, &f, dy);
+}
+
+/// Write `F'` (from `df(i, j)`) and `B' = BF − FB` (of the leading D×D blocks of N×N arrays)
+/// into the packed derivative.
+#[allow(clippy::needless_range_loop)] // index loops over fixed D, unrolled by the compiler
+#[inline(always)]
+fn write_derivative<const D: usize, const N: usize>(
+    df: impl Fn(usize, usize) -> Complex64,
+    b: &[[Complex64; N]; N],
+    f: &[[Complex64; N]; N],
+    dy: &mut [f64],
+) {
+    let n = 2 * D * D;
     for i in 0..D {
         for j in 0..D {
             let k = 2 * (i * D + j);
-            let df = x[j * D + i];
-            dy[k] = df.re;
-            dy[k + 1] = df.im;
-            // B' = BF − FB
-            let mut db = zero;
+            let v = df(i, j);
+            dy[k] = v.re;
+            dy[k + 1] = v.im;
+            let mut db = Complex64::new(0.0, 0.0);
             for l in 0..D {
                 db += b[i][l] * f[l][j] - f[i][l] * b[l][j];
             }
@@ -298,6 +311,135 @@ pub struct Chain {
     solver: SylvesterSolver,
     scratch: Scratch,
     buf: Buffers,
+    eigen: Option<Box<Eigenbasis>>,
+}
+
+/// A well-conditioned eigenbasis `C = SΛS⁻¹` (d ≤ 3, distinct eigenvalues, cond(S) ≤
+/// [`EIGENBASIS_MAX_COND`]): there the Sylvester solve of (fbtop) is entrywise,
+/// `F' = αI + S(M ∘ (S⁻¹GS))S⁻¹` with `G = F² + B` and `M_ij = (λ_i − λ_j)/(λ_i + λ_j)`
+/// (the diagonal of `S⁻¹[C, G]S + 2αΛ` over `λ_i + λ_i` is α).
+#[derive(Debug, Clone)]
+struct Eigenbasis {
+    /// Row-major S, S⁻¹ and M (3×3 blocks; the leading d×d part is used).
+    s: [[Complex64; 3]; 3],
+    s_inv: [[Complex64; 3]; 3],
+    m: [[Complex64; 3]; 3],
+}
+
+/// The largest ‖S‖‖S⁻¹‖ (Frobenius) for which the eigenbasis path of (fbtop) is taken:
+/// rounding in it grows with cond(S), by at most a factor 30 over the Schur path.
+const EIGENBASIS_MAX_COND: f64 = 30.0;
+
+impl Eigenbasis {
+    /// From the Schur form `C = QTQᴴ`: eigenvectors of T by back substitution.
+    fn new(solver: &SylvesterSolver) -> Option<Self> {
+        let (q, t) = (solver.schur_vectors(), solver.schur_form());
+        let d = t.nrows();
+        if d > 3 {
+            return None;
+        }
+        let zero = Complex64::new(0.0, 0.0);
+        let lam: Vec<Complex64> = (0..d).map(|i| t[(i, i)]).collect();
+        let scale = lam
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE);
+        let mut v = CMat::zeros(d, d);
+        for k in 0..d {
+            v[(k, k)] = Complex64::new(1.0, 0.0);
+            for i in (0..k).rev() {
+                let gap = t[(i, i)] - t[(k, k)];
+                if gap.norm() < 1e-8 * scale {
+                    return None;
+                }
+                let mut acc = zero;
+                for j in i + 1..=k {
+                    acc += t[(i, j)] * v[(j, k)];
+                }
+                v[(i, k)] = -acc / gap;
+            }
+            let n = v.column(k).norm();
+            for i in 0..d {
+                v[(i, k)] /= n;
+            }
+        }
+        let sm = q * v;
+        let si = sm.clone().try_inverse()?;
+        let cond = sm.norm() * si.norm();
+        if cond.is_nan() || cond > EIGENBASIS_MAX_COND {
+            return None;
+        }
+        let mut e = Eigenbasis {
+            s: [[zero; 3]; 3],
+            s_inv: [[zero; 3]; 3],
+            m: [[zero; 3]; 3],
+        };
+        for i in 0..d {
+            for j in 0..d {
+                e.s[i][j] = sm[(i, j)];
+                e.s_inv[i][j] = si[(i, j)];
+                e.m[i][j] = if i == j {
+                    zero
+                } else {
+                    (lam[i] - lam[j]) / (lam[i] + lam[j])
+                };
+            }
+        }
+        Some(e)
+    }
+}
+
+/// `a·b` of the leading D×D blocks of row-major arrays.
+#[inline(always)]
+fn mul_fixed<const D: usize>(
+    a: &[[Complex64; 3]; 3],
+    b: &[[Complex64; 3]; 3],
+) -> [[Complex64; 3]; 3] {
+    let mut m = [[Complex64::new(0.0, 0.0); 3]; 3];
+    for i in 0..D {
+        for l in 0..D {
+            let ail = a[i][l];
+            for j in 0..D {
+                m[i][j] += ail * b[l][j];
+            }
+        }
+    }
+    m
+}
+
+/// [`fbtop_rhs_fixed`] through the eigenbasis of C ([`Eigenbasis`]), d = D ≤ 3.
+#[allow(clippy::needless_range_loop)] // index loops over fixed D, unrolled by the compiler
+#[inline]
+fn fbtop_rhs_eigen<const D: usize>(alpha: Complex64, e: &Eigenbasis, y: &[f64], dy: &mut [f64]) {
+    let zero = Complex64::new(0.0, 0.0);
+    let n = 2 * D * D;
+    let (y, dy) = (&y[..2 * n], &mut dy[..2 * n]);
+    let mut f = [[zero; 3]; 3];
+    let mut b = [[zero; 3]; 3];
+    for i in 0..D {
+        for j in 0..D {
+            let k = 2 * (i * D + j);
+            f[i][j] = Complex64::new(y[k], y[k + 1]);
+            b[i][j] = Complex64::new(y[n + k], y[n + k + 1]);
+        }
+    }
+    // G = F² + B, then M ∘ (S⁻¹GS)
+    let mut g = mul_fixed::<D>(&f, &f);
+    for i in 0..D {
+        for j in 0..D {
+            g[i][j] += b[i][j];
+        }
+    }
+    let mut gt = mul_fixed::<D>(&mul_fixed::<D>(&e.s_inv, &g), &e.s);
+    for i in 0..D {
+        for j in 0..D {
+            gt[i][j] *= e.m[i][j];
+        }
+    }
+    let x = mul_fixed::<D>(&mul_fixed::<D>(&e.s, &gt), &e.s_inv);
+    let df = |i: usize, j: usize| if i == j { x[i][j] + alpha } else { x[i][j] };
+    write_derivative::<D, 3>(df, &b, &f, dy);
 }
 
 impl Chain {
@@ -308,7 +450,9 @@ impl Chain {
         }
         let solver = SylvesterSolver::new(&c)?;
         let d = c.nrows();
+        let eigen = Eigenbasis::new(&solver).map(Box::new);
         Ok(Chain {
+            eigen,
             c,
             alpha,
             solver,
@@ -329,6 +473,13 @@ impl Chain {
     /// The dimension d.
     pub fn dim(&self) -> usize {
         self.c.nrows()
+    }
+
+    /// Whether the right-hand side of (fbtop) goes through a well-conditioned eigenbasis of C
+    /// (d ≤ 3, distinct eigenvalues, ‖S‖‖S⁻¹‖ ≤ 30): the Sylvester solve is then entrywise.
+    /// Otherwise it uses the Schur form. Both give the same derivative to rounding.
+    pub fn uses_eigenbasis(&self) -> bool {
+        self.eigen.is_some()
     }
 
     /// The matrix C of (fbtop).
@@ -403,9 +554,11 @@ impl OdeSystem for Chain {
 
     fn rhs(&mut self, _x: f64, y: &[f64], dy: &mut [f64]) {
         let d = self.c.nrows();
-        match d {
-            2 => return fbtop_rhs_fixed::<2>(&self.c, self.alpha, &self.solver, y, dy),
-            3 => return fbtop_rhs_fixed::<3>(&self.c, self.alpha, &self.solver, y, dy),
+        match (d, &self.eigen) {
+            (2, Some(e)) => return fbtop_rhs_eigen::<2>(self.alpha, e, y, dy),
+            (3, Some(e)) => return fbtop_rhs_eigen::<3>(self.alpha, e, y, dy),
+            (2, None) => return fbtop_rhs_fixed::<2>(&self.c, self.alpha, &self.solver, y, dy),
+            (3, None) => return fbtop_rhs_fixed::<3>(&self.c, self.alpha, &self.solver, y, dy),
             _ => {}
         }
         let n = 2 * d * d;

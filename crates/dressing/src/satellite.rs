@@ -246,9 +246,55 @@ impl OdeSystem for Satellite {
         3 + 3 * self.kappa.len()
     }
 
+    /// [`Satellite::derivative`] on 3-vectors read from and written to the packed state, with
+    /// the same operations in the same order (no allocation; the solvers check the lengths).
     fn rhs(&mut self, _x: f64, y: &[f64], dy: &mut [f64]) {
-        let s = self.unpack(y);
-        let ds = self.derivative(&s);
-        dy.copy_from_slice(&self.pack(&ds));
+        let n = self.kappa.len();
+        let (y, dy) = (&y[..3 + 3 * n], &mut dy[..3 + 3 * n]);
+        let mom = self.moments();
+        let omega = [y[0], y[1], y[2]];
+        let m = [mom[0] * omega[0], mom[1] * omega[1], mom[2] * omega[2]];
+        let mut dm = cross(m, omega);
+        for (a, k) in self.kappa.iter().enumerate() {
+            let p = [y[3 + 3 * a], y[4 + 3 * a], y[5 + 3 * a]];
+            let jp = [self.j[0] * p[0], self.j[1] * p[1], self.j[2] * p[2]];
+            let t = cross(p, jp);
+            for i in 0..3 {
+                dm[i] += k * t[i];
+            }
+            let dp = cross(p, omega);
+            dy[3 + 3 * a..6 + 3 * a].copy_from_slice(&dp);
+        }
+        for i in 0..3 {
+            dy[i] = dm[i] / mom[i];
+        }
+    }
+}
+
+#[cfg(test)]
+mod rhs_tests {
+    use super::*;
+
+    #[test]
+    fn packed_rhs_is_the_typed_derivative_bit_for_bit() {
+        for masses in 1..4 {
+            let sat = Satellite::new(
+                [1.0, 2.0, 3.5],
+                (0..masses).map(|a| 0.5 + a as f64).collect(),
+            )
+            .unwrap();
+            let mut y = vec![0.3, -0.2, 0.5];
+            for a in 0..masses {
+                let v = [1.0 + a as f64, -0.5, 0.2 * a as f64];
+                let n = norm(v);
+                y.extend(v.iter().map(|x| x / n));
+            }
+            let want = sat.pack(&sat.derivative(&sat.unpack(&y)));
+            let mut got = vec![f64::NAN; y.len()];
+            let mut s = sat.clone();
+            s.rhs(0.0, &y, &mut got);
+            // the same operations in the same order: equal bit for bit
+            assert_eq!(got, want);
+        }
     }
 }

@@ -12,6 +12,8 @@ use std::sync::Arc;
 
 /// A system with its initial state, or a potential.
 #[derive(Debug, Clone)]
+// (built once per problem and matched everywhere: boxing the chain would buy nothing)
+#[allow(clippy::large_enum_variant)]
 pub enum System {
     /// The period-one dressing chain (fbtop).
     Chain(Chain, ChainState),

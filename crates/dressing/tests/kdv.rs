@@ -292,7 +292,8 @@ fn block_v(seed: u64) -> PeriodicField {
 
 #[test]
 fn nonlocal_flow_is_isospectral_where_it_stays_periodic() {
-    // C = diag(c, c, c'): for V in the commutant of C (block diagonal) W commutes with C and
+    // (for V outside the commutant of C the flow leaves the periodic functions, see the next
+    // test). C = diag(c, c, c'): for V in the commutant of C (block diagonal) W commutes with C and
     // the flow moves the blocks with the speeds 2c and 2c'
     let v = block_v(23);
     let cm = CMat::from_fn(3, 3, |i, j| {
@@ -320,6 +321,28 @@ fn nonlocal_flow_is_isospectral_where_it_stays_periodic() {
         .fold(0.0, f64::max);
     // RK-type integration of a transport at rtol 1e-11 (no linear part: the flow is explicit)
     assert!(err < 1e-9, "{err:e}");
+    // d = 2: the commutant of a non-scalar diagonal C is the diagonal matrices
+    let v2 = {
+        let full = even_v(2, 25);
+        let samples: Vec<CMat> = full
+            .samples()
+            .into_iter()
+            .enumerate()
+            .map(|(p, m)| {
+                let s = (2.0 * PI * p as f64 / 128.0).sin();
+                CMat::from_fn(2, 2, |i, j| {
+                    if i == j {
+                        c(m[(i, j)].re + 0.1 * s)
+                    } else {
+                        c(0.0)
+                    }
+                })
+            })
+            .collect();
+        PeriodicField::from_samples(full.grid().clone(), FieldKind::V, &samples).unwrap()
+    };
+    let c2 = CMat::from_fn(2, 2, |i, j| c(if i == j { 0.5 + i as f64 } else { 0.0 }));
+    check_isospectral(&v2, &Flow::Nonlocal(c2), 30.0, 1.0);
 }
 
 #[test]

@@ -46,12 +46,16 @@ proptest! {
         let rhs = commutator(&cm, &(&s.f * &s.f + &s.b)) + &cm * (2.0 * alpha);
         prop_assert!(rel(&lhs, &rhs) < 1e-12, "residual {}", rel(&lhs, &rhs));
         prop_assert!(rel(&ds.b, &commutator(&s.b, &s.f)) < 1e-14);
-        // the packed right-hand side is the same map
+        // the packed right-hand side is the same map: for d ≤ 3 it may go through the
+        // eigenbasis of C (rounding amplified by cond(S) ≤ 30, so 1e-13), otherwise it is the
+        // same kernel; either way it solves (fbtop) to the same residual
         let y = s.pack();
         let mut dy = vec![0.0; y.len()];
         chain.rhs(0.3, &y, &mut dy);
         let dp = ChainState::try_unpack(d, &dy).unwrap();
-        prop_assert!(rel(&dp.f, &ds.f) < 1e-15 && rel(&dp.b, &ds.b) < 1e-15);
+        prop_assert!(rel(&dp.f, &ds.f) < 1e-13 && rel(&dp.b, &ds.b) < 1e-15);
+        let lhs_p = &cm * &dp.f + &dp.f * &cm;
+        prop_assert!(rel(&lhs_p, &rhs) < 1e-12, "packed residual {}", rel(&lhs_p, &rhs));
     }
 
     /// (PQfb) with the sign of erratum E10: 𝓛' = [𝓛, 𝓐] − 2μαC with 𝓐 = F − μC, where
@@ -309,9 +313,9 @@ fn top_rhs_fixed_size_agrees_with_the_matrix_form() {
     }
 }
 
-/// The stack-array right-hand side of (fbtop) used for d = 2, 3 agrees with the matrix path
-/// (`Chain::derivative`) to rounding, for random complex C, α, F, B; d = 4 as a check of the
-/// dispatch.
+/// The stack-array right-hand sides of (fbtop) used for d = 2, 3 (through the eigenbasis of C,
+/// or the Schur form for a Jordan block) agree with the matrix path (`Chain::derivative`) to
+/// rounding, for random complex C, α, F, B; d = 4 as a check of the dispatch.
 #[test]
 fn fbtop_rhs_fixed_size_agrees_with_the_matrix_path() {
     use dressing::chain::{Chain, ChainState};
@@ -326,22 +330,33 @@ fn fbtop_rhs_fixed_size_agrees_with_the_matrix_path() {
         })
     };
     for d in 2..=4 {
-        for _ in 0..5 {
-            let c = CMat::identity(d, d) * Complex64::new(1.5, 0.0) + cm(d, 0.3);
+        for trial in 0..6 {
+            let mut c = CMat::identity(d, d) * Complex64::new(1.5, 0.0) + cm(d, 0.3);
+            if trial == 5 {
+                // a Jordan block: no eigenbasis, the Schur path
+                c = CMat::identity(d, d) * Complex64::new(1.5, 0.0);
+                c[(0, 1)] = Complex64::new(1.0, 0.0);
+            }
             let st = ChainState {
                 f: cm(d, 1.0),
                 b: cm(d, 1.0),
             };
             let mut ch = Chain::new(c, Complex64::new(0.3, -0.2)).unwrap();
+            assert_eq!(
+                ch.uses_eigenbasis(),
+                d <= 3 && trial < 5,
+                "d = {d}, trial {trial}"
+            );
             let y = st.pack();
             let mut dy = vec![0.0; y.len()];
             ch.rhs(0.0, &y, &mut dy);
             let want = ch.derivative(&st).pack();
             let scale = want.iter().map(|v| v.abs()).fold(1.0, f64::max);
             for (k, (a, b)) in dy.iter().zip(&want).enumerate() {
-                // the same kernel; sums of ≤ 3d products in another order: a few ulps
+                // the Schur kernel: sums of ≤ 3d products in another order, a few ulps; the
+                // eigenbasis path: the same, amplified by cond(S) ≤ 30
                 assert!(
-                    (a - b).abs() < 1e-14 * scale,
+                    (a - b).abs() < 1e-13 * scale,
                     "d = {d}, component {k}: {a} vs {b}"
                 );
             }

@@ -54,6 +54,8 @@ pub struct Param {
 
 /// What a named problem builds.
 #[derive(Clone)]
+// (built once per problem and matched everywhere: boxing the chain would buy nothing)
+#[allow(clippy::large_enum_variant)]
 pub enum NamedSystem {
     /// A chain (fbtop) with its initial state.
     Chain(Chain, ChainState),

@@ -7,7 +7,7 @@
 //! - [`field`]: periodic d×d fields on a uniform grid, by their Fourier coefficients.
 //! - [`flow`]: the flows as `y_t = 𝓛y + 𝓝(y)` with a diagonal stiff part.
 //! - [`etdrk4`]: the time stepper (ETDRK4 with contour-integral φ-functions).
-//! - [`evolve`]: a run from a problem, with its spectral and conserved checks.
+//! - [`mod@evolve`]: a run from a problem, with its spectral and conserved checks.
 //! - [`novikov`]: the commutator `[A, L_n]` of (Nov) along the period-N chain (perN).
 //!
 //! The flows keep the spectrum of `L = −D² + U`: [`conserved`] gives the trace integrals,
