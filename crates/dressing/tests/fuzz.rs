@@ -324,3 +324,50 @@ fn mutated_examples_load_and_run_within_bounds() {
         start.elapsed().as_secs_f64()
     );
 }
+
+/// The spectra of mutated period-one chains (their potentials (ufb) need a period search,
+/// bounded by `PERIOD_SEARCH_MAX_STEPS`): a typed error or finite bands, within the bounds of
+/// every case. `DRESSING_FUZZ_CHAIN_CASES` cases (default 8, the unmutated chain examples
+/// first: one of them has no period and runs into the step limit of the search).
+#[test]
+fn mutated_chain_spectra_within_bounds() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let cases = env_number("DRESSING_FUZZ_CHAIN_CASES", 8) as usize;
+    let seed = env_number("DRESSING_FUZZ_SEED", 16);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xc4a1);
+    let chains: Vec<(String, String)> = examples()
+        .into_iter()
+        .filter(|(_, t)| matches!(from_toml(t).map(|p| p.system), Ok(System::Chain(..))))
+        .collect();
+    assert!(chains.len() >= 3, "chain examples");
+    let opts = SpectrumOptions::default();
+    for case in 0..cases {
+        let (name, text) = &chains[case % chains.len()];
+        let input = if case < chains.len() {
+            text.clone()
+        } else {
+            mutate(text, &mut rng)
+        };
+        let t0 = Instant::now();
+        let outcome = std::panic::catch_unwind(|| {
+            let Ok(p) = from_toml(&input) else {
+                return;
+            };
+            if let Ok(r) = dressing::spectrum(&p.system, Some((-5.0, 20.0)), None, &opts) {
+                for b in r.bands.iter().flat_map(|b| &b.bands) {
+                    finite(b.lo, "band edge", &input);
+                    finite(b.hi, "band edge", &input);
+                }
+            }
+        });
+        let secs = t0.elapsed().as_secs_f64();
+        assert!(
+            outcome.is_ok(),
+            "chain case {case} (from {name}) panicked on:\n{input}"
+        );
+        assert!(
+            secs < MAX_CASE_SECONDS,
+            "chain case {case} (from {name}) took {secs:.1} s on:\n{input}"
+        );
+    }
+}

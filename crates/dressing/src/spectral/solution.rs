@@ -11,9 +11,7 @@
 
 use crate::chain::{Chain, ChainState};
 use crate::linalg::CMat;
-use crate::ode::{
-    Control, DenseSolution, Direction, Dop853, Dop853Options, Event, OdeError, OdeSystem,
-};
+use crate::ode::{Control, DenseSolution, Dop853, Dop853Options, OdeError, OdeSystem};
 use crate::spectral::Potential;
 use crate::top::{RMat, Top, TopState};
 use num_complex::Complex64;
@@ -36,9 +34,14 @@ pub enum SolutionError {
     Equilibrium,
 }
 
+/// The largest number of steps of a period search ([`find_period`]): a solution that is not
+/// periodic, or runs into a pole slowly, ends the search in seconds.
+pub const PERIOD_SEARCH_MAX_STEPS: usize = 1_000_000;
+
 /// Find the period of the solution of `sys` through `y0`: the first x in (0, x_max] where the
 /// trajectory crosses the hyperplane through y0 orthogonal to f(y0) in the direction of the
-/// flow and returns to within `rel_tol` of y0 (relative to |y0| + 1).
+/// flow and returns to within `rel_tol` of y0 (relative to |y0| + 1). The integration stops
+/// there, and after [`PERIOD_SEARCH_MAX_STEPS`] steps at the latest.
 pub fn find_period<S: OdeSystem>(
     sys: &mut S,
     y0: &[f64],
@@ -53,36 +56,57 @@ pub fn find_period<S: OdeSystem>(
         return Err(SolutionError::Equilibrium);
     }
     let scale = 1.0 + y0.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let y0v = y0.to_vec();
-    let f0c = f0.clone();
-    let section = move |_x: f64, y: &[f64]| -> f64 {
+    let section = |y: &[f64]| -> f64 {
         y.iter()
-            .zip(&y0v)
-            .zip(&f0c)
+            .zip(y0)
+            .zip(&f0)
             .map(|((a, b), f)| (a - b) * f)
             .sum::<f64>()
     };
-    let mut ev = [Event::new(section, Direction::Rising, false)];
     let mut ode = Dop853::new(Dop853Options {
         rtol: 1e-13,
         atol: 1e-15,
+        max_steps: PERIOD_SEARCH_MAX_STEPS,
         ..Dop853Options::default()
     });
-    let out = ode.solve(sys, 0.0, y0, x_max, &mut ev, |_| Control::Continue)?;
-    for hit in &out.events {
-        if hit.x <= 1e-9 * x_max {
-            continue;
+    // the crossings of the section are found at the step ends and refined by bisection on
+    // the dense output; the run stops at the first one that returns to y0
+    let mut g_prev = 0.0;
+    let mut found = None;
+    let mut buf = vec![0.0; n];
+    ode.solve(sys, 0.0, y0, x_max, &mut [], |st| {
+        let g1 = section(st.y_new());
+        if g_prev < 0.0 && g1 >= 0.0 {
+            let (mut a, mut b) = (st.x_old(), st.x_new());
+            for _ in 0..200 {
+                let m = 0.5 * (a + b);
+                if m <= a || m >= b {
+                    break;
+                }
+                st.eval(m, &mut buf);
+                if section(&buf) < 0.0 {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            st.eval(b, &mut buf);
+            let dist = buf
+                .iter()
+                .zip(y0)
+                .map(|(p, q)| (p - q) * (p - q))
+                .sum::<f64>()
+                .sqrt();
+            if b > 1e-9 * x_max && dist <= rel_tol * scale {
+                found = Some(b);
+                return Control::Stop;
+            }
         }
-        let dist = hit
-            .y
-            .iter()
-            .zip(y0)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt();
-        if dist <= rel_tol * scale {
-            return Ok(hit.x);
-        }
+        g_prev = g1;
+        Control::Continue
+    })?;
+    if let Some(t) = found {
+        return Ok(t);
     }
     Err(SolutionError::NoPeriod(x_max))
 }
