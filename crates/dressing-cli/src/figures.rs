@@ -329,12 +329,11 @@ fn pseudo_mathieu() -> Result<Figure, UserError> {
 /// The 2-D top's potential under the matrix KdV flow t₂ (section 8, not a figure of the
 /// paper): U₁₁, U₁₂, U₂₂ at t = 0, 0.25, 0.5.
 fn kdv_top2d() -> Result<Figure, UserError> {
-    let (snaps, drift) = figures::kdv_top2d(&[0.25, 0.5]).map_err(lib_err)?;
+    let fig = figures::kdv_top2d(&[0.25, 0.5]).map_err(lib_err)?;
+    let (snaps, drift, period) = (&fig.snapshots, fig.edge_drift, fig.period);
     let names = ["U₁₁", "U₁₂", "U₂₂"];
     let mut rows = Vec::new();
     let mut panels = Vec::new();
-    let period = snaps[0].1.last().copied().unwrap_or(1.0) * snaps[0].1.len() as f64
-        / (snaps[0].1.len() - 1).max(1) as f64;
     for (e, name) in names.iter().enumerate() {
         let all = snaps.iter().flat_map(|s| s.2[e].iter().copied());
         let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {

@@ -211,13 +211,6 @@ pub fn kdv(args: &KdvArgs) -> Result<String, UserError> {
     if !(1..=10_000).contains(&args.snapshots) {
         return Err(UserError::usage("--snapshots must be between 1 and 10000"));
     }
-    if let Some(n) = args.points {
-        dressing::kdv::Grid::new(n, 1.0).map_err(|e| UserError {
-            file: None,
-            field: Some("--points".into()),
-            message: e.to_string(),
-        })?;
-    }
     let opts = KdvOptions {
         rtol: args.rtol,
         fixed_step: args.dt,
@@ -253,6 +246,11 @@ pub fn kdv(args: &KdvArgs) -> Result<String, UserError> {
         KdvError::Step(_) => UserError {
             file: None,
             field: Some("--dt".into()),
+            message: e.to_string(),
+        },
+        KdvError::Points(_) => UserError {
+            file: None,
+            field: Some("--points".into()),
             message: e.to_string(),
         },
         e => in_file(e),

@@ -194,6 +194,10 @@ fn bad_input_is_refused() {
     );
     let p = write(dir.path(), "[kdv]\nU = [[\"cos(x)\"]]\nperiod = \"2*pi\"\n");
     assert_refused(&run(&["kdv", &p, "--t-end", "1"]), &["kdv.U"]);
+    // a row of V longer than any matrix may be is refused while the text is read
+    let row = vec!["\"cos(x)\""; 40].join(", ");
+    let p = write(dir.path(), &format!("[kdv]\nV = [[{row}]]\nperiod = \"2*pi\"\n"));
+    assert_refused(&run(&["kdv", &p, "--t-end", "1"]), &["kdv.V", "more than 32"]);
     // a grid that does not resolve the data
     let p = write(
         dir.path(),

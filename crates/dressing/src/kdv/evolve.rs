@@ -23,11 +23,7 @@ pub fn choose_grid(
     kind: FieldKind,
     points: Option<usize>,
 ) -> Result<PeriodicField, KdvError> {
-    let period = u.period().ok_or(KdvError::NotPeriodic)?;
-    let sample = |n: usize| -> Result<PeriodicField, KdvError> {
-        let grid = Grid::new(n, period)?;
-        PeriodicField::from_fn(grid, u.dim(), kind, |x, out| u.eval_into(x, out))
-    };
+    let sample = |n: usize| sample_on(u, kind, n);
     if let Some(n) = points {
         return sample(n);
     }
@@ -53,6 +49,12 @@ pub fn choose_grid(
     }
 }
 
+/// `u` (U or V by `kind`) at the `n` points of a grid over its period.
+pub fn sample_on(u: &dyn Potential, kind: FieldKind, n: usize) -> Result<PeriodicField, KdvError> {
+    let grid = Grid::new(n, u.period().ok_or(KdvError::NotPeriodic)?)?;
+    PeriodicField::from_fn(grid, u.dim(), kind, |x, out| u.eval_into(x, out))
+}
+
 /// [`evolve`] from the potential `u` (U or V by `kind`) on the grid of [`choose_grid`];
 /// without a given `points`, a run stopped as unresolved is repeated on twice the grid (up
 /// to [`MAX_AUTO_POINTS`]).
@@ -73,8 +75,7 @@ pub fn evolve_from(
         let n = field.grid().points();
         match report.run.stopped {
             Some(KdvError::Unresolved { .. }) if points.is_none() && 2 * n <= MAX_AUTO_POINTS => {
-                let grid = Grid::new(2 * n, field.grid().period())?;
-                field = PeriodicField::from_fn(grid, u.dim(), kind, |x, out| u.eval_into(x, out))?;
+                field = sample_on(u, kind, 2 * n)?;
             }
             _ => return Ok(report),
         }

@@ -238,10 +238,12 @@ impl PeriodicField {
                 cols: m.ncols(),
             });
         }
-        let h = grid.period() / grid.points() as f64;
-        PeriodicField::from_fn(grid, d, kind, |x, out| {
-            let p = ((x / h).round() as usize).min(samples.len() - 1);
-            out.copy_from(&samples[p]);
+        let mut next = samples.iter();
+        PeriodicField::from_fn(grid, d, kind, |_, out| {
+            // from_fn visits the grid points in order, once each
+            if let Some(m) = next.next() {
+                out.copy_from(m);
+            }
         })
     }
 
@@ -262,12 +264,11 @@ impl PeriodicField {
                 got: hat.len(),
             });
         }
-        if hat.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
-            return Err(KdvError::NonFinite {
-                x: f64::NAN,
-                row: 0,
-                col: 0,
-            });
+        if let Some(k) = hat
+            .iter()
+            .position(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
+            return Err(KdvError::NonFiniteCoefficient(k));
         }
         Ok(PeriodicField {
             grid,

@@ -383,9 +383,10 @@ impl Rhs {
                 Self::to_fourier(&self.grid, &mut self.scratch, w);
                 let mean = CMat::from_fn(d, d, |i, j| w[(i * d + j) * n]);
                 let drift = &mean * c - c * &mean;
-                let scale = (mean.norm() * c.norm()).max(f64::MIN_POSITIVE);
+                // the mean of n products is rounded to ~nε of the terms: 1e-9 of them is a
+                // commutator that does not vanish (and 1e-13 an absolute floor for tiny V)
                 let size = self.tmp.iter().map(|z| z.norm()).fold(0.0, f64::max) * c.norm();
-                if drift.norm() > 1e-9 * size.max(scale).max(1e-300) && drift.norm() > 1e-13 {
+                if drift.norm() > (1e-9 * size).max(1e-13) {
                     return Err(KdvError::LeavesPeriodicClass {
                         drift: drift.norm(),
                         size,

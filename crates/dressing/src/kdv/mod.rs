@@ -54,11 +54,14 @@ pub enum KdvError {
     NonFinite {
         /// Where.
         x: f64,
-        /// Row (1-based; 0 if unknown).
+        /// Row (1-based).
         row: usize,
-        /// Column (1-based; 0 if unknown).
+        /// Column (1-based).
         col: usize,
     },
+    /// A Fourier coefficient that is not finite (its index in the coefficient array).
+    #[error("the Fourier coefficient at index {0} of the field is not finite")]
+    NonFiniteCoefficient(usize),
     /// A constant matrix of a flow with non-finite entries.
     #[error("the matrix {0} of the flow has entries that are not finite")]
     NonFiniteInput(&'static str),

@@ -205,18 +205,28 @@ pub fn top3d_curves(n: usize, ys: &[f64], window: (f64, f64)) -> Result<Top3dPan
 /// One time of [`kdv_top2d`]: t, the grid points, and U₁₁, U₁₂, U₂₂ there.
 pub type KdvSnapshot = (f64, Vec<f64>, [Vec<f64>; 3]);
 
-/// The 2-D top's potential (Utoptil) under the matrix KdV flow t₂ of (vt): for each time,
-/// the grid points x and the entries U₁₁, U₁₂, U₂₂ there (a figure drawn for section 8),
-/// with the largest change of the periodic and antiperiodic eigenvalues between the first
-/// and the last time.
-pub fn kdv_top2d(times: &[f64]) -> Result<(Vec<KdvSnapshot>, f64), PaperError> {
+/// The figure of [`kdv_top2d`]: the snapshots, the period of the potential, and the largest
+/// change of its periodic and antiperiodic eigenvalues between the first and the last time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KdvFigure {
+    /// The snapshots.
+    pub snapshots: Vec<KdvSnapshot>,
+    /// The period T (the grid covers [0, T)).
+    pub period: f64,
+    /// The largest change of an edge.
+    pub edge_drift: f64,
+}
+
+/// The 2-D top's potential (Utoptil) under the matrix KdV flow t₂ of (vt) at t = 0 and
+/// `times` (a figure drawn for section 8, [`KdvFigure`]).
+pub fn kdv_top2d(times: &[f64]) -> Result<KdvFigure, PaperError> {
     let run = super::claims::kdv::top2d_under_t2(times)?;
     let first = &run.snapshots[0].field;
     let last = &run.snapshots[run.snapshots.len() - 1].field;
     let drift = crate::kdv::evolve::spectral_check(first, last)
         .map_err(|e| fail("(vt)", e))?
         .max_drift();
-    let out = run
+    let snapshots = run
         .snapshots
         .iter()
         .map(|s| {
@@ -227,5 +237,9 @@ pub fn kdv_top2d(times: &[f64]) -> Result<(Vec<KdvSnapshot>, f64), PaperError> {
             (s.t, xs, [entry(0, 0), entry(0, 1), entry(1, 1)])
         })
         .collect();
-    Ok((out, drift))
+    Ok(KdvFigure {
+        snapshots,
+        period: first.grid().period(),
+        edge_drift: drift,
+    })
 }

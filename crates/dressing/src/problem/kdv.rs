@@ -41,13 +41,19 @@ impl std::fmt::Debug for KdvInput {
 
 /// Read a KdV problem (see the module documentation).
 pub fn kdv_from_toml(text: &str) -> Result<KdvInput, ProblemError> {
+    // a file too large, a matrix too long or text that is not TOML: the general reader's
+    // errors (it refuses all three before building anything)
+    let refused = |text: &str| match super::from_toml(text) {
+        Err(e) => e,
+        Ok(_) => ProblemError::new("the problem file is not valid TOML"),
+    };
     if text.len() > crate::limits::MAX_PROBLEM_BYTES {
-        // the general reader words this limit
-        return super::from_toml(text).map(|_| unreachable!("too large"));
+        return Err(refused(text));
     }
+    super::shape::check(text)?;
     let table: toml::Table = match toml::from_str(text) {
         Ok(t) => t,
-        Err(_) => return super::from_toml(text).map(|_| unreachable!("not TOML")),
+        Err(_) => return Err(refused(text)),
     };
     let title = table
         .get("title")

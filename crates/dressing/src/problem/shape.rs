@@ -30,6 +30,9 @@ const BOUNDED: &[&str] = &[
     "potential.U",
     "potential.U_imag",
     "potential.table.U",
+    "kdv.V",
+    "kdv.V_imag",
+    "kdv.C",
 ];
 
 /// The lists among them whose own length the size of the file bounds (the samples of a

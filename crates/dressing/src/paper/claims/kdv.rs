@@ -2,15 +2,12 @@
 //! the flows on the 2-D top's potential (Utoptil), and the Novikov equations (Nov) of the
 //! closed chain of period 3.
 
-use super::{fixed, lib_err, Claim, ClaimValue, PaperError};
-use crate::chain::PeriodicChain;
+use super::{lib_err, Claim, ClaimValue, PaperError};
 use crate::exact::example1::Top2d;
 use crate::kdv::novikov::NovikovResidual;
 use crate::kdv::symbolic::{self, DiffPoly, Rational};
 use crate::kdv::{self, FieldKind, Flow, KdvOptions, KdvSolver, PeriodicField};
-use crate::linalg::CMat;
 use crate::ode::{Control, Dop853, Dop853Options};
-use num_complex::Complex64;
 
 /// The printed (vt), t₀ … t₃.
 fn printed_vt() -> [DiffPoly; 4] {
@@ -27,28 +24,39 @@ fn printed_vt() -> [DiffPoly; 4] {
     ]
 }
 
-/// The 2-D top's potential (Utoptil) on the grid that resolves it.
-pub(crate) fn top2d_field() -> Result<PeriodicField, PaperError> {
+/// The 2-D top's potential (Utoptil) on `points` grid points (default: the grid that
+/// resolves it, [`kdv::choose_grid`]).
+fn top2d_field(points: Option<usize>) -> Result<PeriodicField, PaperError> {
     let sol = Top2d::from_spectral(1.0, 0.5, 2.0, 4.0).map_err(|e| lib_err("2-D top", e))?;
-    kdv::choose_grid(&sol.potential(), FieldKind::Potential, None)
+    kdv::choose_grid(&sol.potential(), FieldKind::Potential, points)
         .map_err(|e| lib_err("(Utoptil) on a grid", e))
+}
+
+/// `flow` applied to `u` through `times` at the local tolerance `rtol`; a run that stops
+/// early is an error.
+fn run_flow(
+    u: &PeriodicField,
+    flow: &Flow,
+    times: &[f64],
+    rtol: f64,
+) -> Result<kdv::KdvRun, PaperError> {
+    let mut s = KdvSolver::new(u, flow).map_err(|e| lib_err("(vt)", e))?;
+    let opts = KdvOptions {
+        rtol,
+        ..Default::default()
+    };
+    let run = s
+        .run(u, times, &opts, &mut |_| {})
+        .map_err(|e| lib_err("(vt)", e))?;
+    match run.stopped {
+        Some(e) => Err(lib_err("(vt)", e)),
+        None => Ok(run),
+    }
 }
 
 /// The matrix KdV flow t₂ of (vt) applied to the 2-D top's potential for times `times`.
 pub(crate) fn top2d_under_t2(times: &[f64]) -> Result<kdv::KdvRun, PaperError> {
-    let u = top2d_field()?;
-    let mut s = KdvSolver::new(&u, &Flow::Hierarchy(2)).map_err(|e| lib_err("(vt)", e))?;
-    let opts = KdvOptions {
-        rtol: 1e-12,
-        ..Default::default()
-    };
-    let run = s
-        .run(&u, times, &opts, &mut |_| {})
-        .map_err(|e| lib_err("(vt)", e))?;
-    if let Some(e) = run.stopped {
-        return Err(lib_err("(vt)", e));
-    }
-    Ok(run)
+    run_flow(&top2d_field(None)?, &Flow::Hierarchy(2), times, 1e-12)
 }
 
 pub(super) fn kdv_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
@@ -99,6 +107,13 @@ pub(super) fn kdv_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
     let run = top2d_under_t2(&[0.5])?;
     let (u0, u1) = (&run.snapshots[0].field, &run.snapshots[1].field);
     let check = kdv::evolve::spectral_check(u0, u1).map_err(|e| lib_err("(vt)", e))?;
+    // (Utoptil) is real symmetric: the edges are compared by Hill's method
+    let kdv::SpectralCheck::Edges { lambda_max, .. } = &check else {
+        return Err(lib_err(
+            "(vt)",
+            "(Utoptil) is not real symmetric on the grid",
+        ));
+    };
     let moved = u0.max_difference(u1);
     out.push(Claim {
         id: "kdv-isospectral-top2d",
@@ -108,13 +123,9 @@ pub(super) fn kdv_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
             "The matrix KdV flow t₂ (U_t = U_xxx − 3(UU_x + U_xU)) moves the potential \
              (Utoptil) of the 2-D top (δ = 0.5, r = 2, h = 4) by up to {moved:.2} over t ∈ \
              [0, 0.5] ({} steps of ETDRK4 on {} points), but its periodic and antiperiodic \
-             eigenvalues below λ = {:.1} stay fixed (largest change).",
+             eigenvalues below λ = {lambda_max:.1} stay fixed (largest change).",
             run.steps,
             u0.grid().points(),
-            match &check {
-                kdv::SpectralCheck::Edges { lambda_max, .. } => *lambda_max,
-                kdv::SpectralCheck::Floquet { .. } => f64::NAN,
-            }
         ),
         expected: ClaimValue::Number(0.0),
         computed: ClaimValue::Number(check.max_drift()),
@@ -122,32 +133,12 @@ pub(super) fn kdv_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
         // local tolerance 1e-12 over a few thousand steps; Hill eigenvalues to ~1e-13
         tolerance: 1e-10,
     });
-    // t₂ and t₃ commute
-    let opts = KdvOptions {
-        rtol: 1e-13,
-        ..Default::default()
-    };
-    let small = {
-        let u = top2d_field()?;
-        // a coarser grid keeps t₃ (fifth order) cheap; the potential is resolved on it
-        let grid = kdv::Grid::new(64, u.grid().period()).map_err(|e| lib_err("grid", e))?;
-        let sol = Top2d::from_spectral(1.0, 0.5, 2.0, 4.0).map_err(|e| lib_err("2-D top", e))?;
-        let pot = sol.potential();
-        PeriodicField::from_fn(grid, 2, FieldKind::Potential, |x, m| {
-            crate::spectral::Potential::eval_into(&pot, x, m)
-        })
-        .map_err(|e| lib_err("grid", e))?
-    };
+    // t₂ and t₃ commute; a coarser grid keeps t₃ (fifth order) cheap (the solver refuses a
+    // grid that does not resolve the potential)
+    let small = top2d_field(Some(64))?;
     let s = 0.01;
     let flow_to = |u: &PeriodicField, f: &Flow| -> Result<PeriodicField, PaperError> {
-        let mut solver = KdvSolver::new(u, f).map_err(|e| lib_err("(vt)", e))?;
-        let run = solver
-            .run(u, &[s], &opts, &mut |_| {})
-            .map_err(|e| lib_err("(vt)", e))?;
-        if let Some(e) = run.stopped {
-            return Err(lib_err("(vt)", e));
-        }
-        Ok(run.snapshots[1].field.clone())
+        Ok(run_flow(u, f, &[s], 1e-13)?.snapshots[1].field.clone())
     };
     let (t2, t3) = (Flow::Hierarchy(2), Flow::Hierarchy(3));
     let a = flow_to(&flow_to(&small, &t2)?, &t3)?;
@@ -170,17 +161,7 @@ pub(super) fn kdv_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
         tolerance: 1e-10,
     });
     // (Nov) along the period-3 chain
-    let (d, n) = (2, 3);
-    let cm =
-        CMat::identity(d, d) * Complex64::new(1.4, 0.0) + fixed(d, 0.5) * Complex64::new(0.2, 0.0);
-    let chain =
-        PeriodicChain::new(cm, Complex64::new(0.0, 0.0), n).map_err(|e| lib_err("(perN)", e))?;
-    let f: Vec<CMat> = (0..n)
-        .map(|k| fixed(d, 0.4 + 0.7 * k as f64) * Complex64::new(0.3, 0.0))
-        .collect();
-    let b: Vec<CMat> = (0..n)
-        .map(|k| fixed(d, 1.9 + 0.3 * k as f64) * Complex64::new(0.3, 0.0))
-        .collect();
+    let (chain, f, b) = super::lattice::period3_example(0.0)?;
     let y0 = chain.pack(&f, &b);
     let mut states = vec![y0.clone()];
     let mut sys = chain.clone();

@@ -8,18 +8,28 @@ use crate::lax::CVec;
 use crate::linalg::CMat;
 use num_complex::Complex64;
 
-pub(super) fn lattice_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
+/// The 2×2 chain (fbx) of period 3 (perN) of the lattice and Novikov claims, with shift α,
+/// and its initial F_n, B_n.
+pub(super) fn period3_example(
+    alpha: f64,
+) -> Result<(PeriodicChain, Vec<CMat>, Vec<CMat>), PaperError> {
     let (d, n) = (2, 3);
     let cm =
         CMat::identity(d, d) * Complex64::new(1.4, 0.0) + fixed(d, 0.5) * Complex64::new(0.2, 0.0);
-    let alpha = Complex64::new(0.3, 0.0);
-    let chain = PeriodicChain::new(cm, alpha, n).map_err(|e| lib_err("(perN)", e))?;
+    let chain =
+        PeriodicChain::new(cm, Complex64::new(alpha, 0.0), n).map_err(|e| lib_err("(perN)", e))?;
     let f: Vec<CMat> = (0..n)
         .map(|k| fixed(d, 0.4 + 0.7 * k as f64) * Complex64::new(0.3, 0.0))
         .collect();
     let b: Vec<CMat> = (0..n)
         .map(|k| fixed(d, 1.9 + 0.3 * k as f64) * Complex64::new(0.3, 0.0))
         .collect();
+    Ok((chain, f, b))
+}
+
+pub(super) fn lattice_claims(out: &mut Vec<Claim>) -> Result<(), PaperError> {
+    let (d, n) = (2, 3);
+    let (chain, f, b) = period3_example(0.3)?;
     let lambda = Complex64::new(0.4, 0.2);
     let mut sys = LatticeEigen::new(chain, lambda);
     let v1 = fixed(d, 2.6) * Complex64::new(0.2, 0.0);
