@@ -90,17 +90,38 @@ class Etdrk4:
         return self.e * v + self.f1 * nv + self.f2 * (na + nb) + self.f3 * nc
 
 
+class Etdrk4Real(Etdrk4):
+    """The same scheme on the half spectra of a real U (np.fft.rfft / irfft): the modes
+    0..n/2 of each entry, which is all a real field needs."""
+
+    def __init__(self, d, n, h):
+        super().__init__(d, n, h)
+        m = n // 2 + 1
+        for name in ("e", "e2", "q", "f1", "f2", "f3", "dx2"):
+            setattr(self, name, getattr(self, name)[:m].copy())
+        self.dx2[-1] = 0.0  # the Nyquist mode: kappa = 0 and beyond n/3
+
+    def nonlinear(self, v):
+        w = 0.5 * np.fft.irfft(v, n=self.n, norm="forward")
+        p = w[:, 0, None, :] * w[None, 0, :, :]
+        for k in range(1, self.d):
+            p += w[:, k, None, :] * w[None, k, :, :]
+        return self.dx2 * np.fft.rfft(-6.0 * p, norm="forward")
+
+
 def initial(d, n):
     x = 2 * np.pi * np.arange(n) / n
     return np.fft.fft(u0(d, x), norm="forward")
 
 
-def numpy_time(d, n, batches=20, min_seconds=0.002):
+def numpy_time(d, n, real=False, batches=20, min_seconds=0.002):
     """Seconds per step (each from U(0)): the minimum over `batches` batches of about
     min_seconds each, as in the Rust bench (short batches, some of which run without being
-    preempted on a shared machine)."""
-    s = Etdrk4(d, n, H)
+    preempted on a shared machine). `real`: the rfft variant on half spectra."""
+    s = (Etdrk4Real if real else Etdrk4)(d, n, H)
     v0 = initial(d, n)
+    if real:
+        v0 = v0[..., : n // 2 + 1].copy()
     s.step(v0)
     reps = 1
     while True:
@@ -133,15 +154,21 @@ def rust_bench():
 
 
 def rust_times(exe, cases):
+    """Per case: {label: seconds}, for the labels kdv-step (real field, paired layout),
+    kdv-step-complex (the same field marked complex: full layout), kdv-fft and kdv-fft-complex
+    (the FFTs alone that those steps make), and 'allocs' per step."""
     args = [exe]
     for d, n in cases:
         args += ["--case", str(d), str(n)]
     out = subprocess.check_output(args, text=True)
     res = {}
     for line in out.splitlines():
-        f = dict(kv.split("=") for kv in line.split()[1:])
-        if line.startswith("kdv-step"):
-            res[(int(f["d"]), int(f["n"]))] = (float(f["us"]) * 1e-6, float(f["allocs"]))
+        label, *fields = line.split()
+        f = dict(kv.split("=") for kv in fields)
+        r = res.setdefault((int(f["d"]), int(f["n"])), {})
+        r[label] = float(f["us"]) * 1e-6
+        if "allocs" in f:
+            r["allocs"] = float(f["allocs"])
     return res
 
 
@@ -172,22 +199,42 @@ def main():
         # both sides round differently in every FFT and product: a few hundred ulps at most
         assert err < 1e-12, f"d={c[0]} n={c[1]}: Rust and NumPy differ by {err:.2e}"
 
-    best_rust = {c: (np.inf, 0.0) for c in cases}
-    best_np = {c: np.inf for c in cases}
-    for _ in range(a.rounds):
-        for c, (t, allocs) in rust_times(exe, cases).items():
-            best_rust[c] = min(best_rust[c], (t, allocs))
-        for c in cases:
-            best_np[c] = min(best_np[c], numpy_time(*c))
+    # the rfft variant takes the same steps (checked on its half spectra)
+    for d, n in cases:
+        full, half = Etdrk4(d, n, H), Etdrk4Real(d, n, H)
+        v = initial(d, n)
+        w = v[..., : n // 2 + 1].copy()
+        for _ in range(10):
+            v, w = full.step(v), half.step(w)
+        err = np.abs(v[..., : n // 2 + 1] - w).max() / np.abs(v).max()
+        assert err < 1e-12, f"d={d} n={n}: rfft and fft variants differ by {err:.2e}"
 
+    labels = ("kdv-step", "kdv-step-complex", "kdv-fft", "kdv-fft-complex")
+    best_rust = {c: {k: np.inf for k in labels} for c in cases}
+    allocs = {c: 0.0 for c in cases}
+    best_np = {c: {False: np.inf, True: np.inf} for c in cases}
+    for _ in range(a.rounds):
+        for c, r in rust_times(exe, cases).items():
+            for k in labels:
+                best_rust[c][k] = min(best_rust[c][k], r[k])
+            allocs[c] = max(allocs[c], r["allocs"])
+        for c in cases:
+            for real in (False, True):
+                best_np[c][real] = min(best_np[c][real], numpy_time(*c, real=real))
+
+    us = 1e6
     print(f"ETDRK4 step of t2, h = {H:g}, minimum over {a.rounds} interleaved rounds")
     print()
-    print("| d | N | Rust µs/step | NumPy µs/step | NumPy/Rust | rel. difference after 10 steps |")
-    print("|---|---|---|---|---|---|")
+    print("| d | N | Rust µs/step | NumPy fft µs/step | NumPy rfft µs/step | NumPy fft / Rust "
+          "| NumPy rfft / Rust | Rust, field marked complex | the step's FFTs alone "
+          "| allocations per step | rel. difference after 10 steps |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for c in cases:
-        tr, tn = best_rust[c][0], best_np[c]
-        print(f"| {c[0]} | {c[1]} | {tr * 1e6:.1f} | {tn * 1e6:.1f} | {tn / tr:.1f}× "
-              f"| {agree[c]:.1e} |")
+        r, nf, nr = best_rust[c], best_np[c][False], best_np[c][True]
+        t = r["kdv-step"]
+        print(f"| {c[0]} | {c[1]} | {t * us:.1f} | {nf * us:.1f} | {nr * us:.1f} "
+              f"| {nf / t:.1f}× | {nr / t:.1f}× | {r['kdv-step-complex'] * us:.1f} "
+              f"| {r['kdv-fft'] * us:.1f} | {allocs[c]:.0f} | {agree[c]:.1e} |")
 
 
 if __name__ == "__main__":

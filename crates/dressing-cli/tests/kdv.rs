@@ -196,8 +196,14 @@ fn bad_input_is_refused() {
     assert_refused(&run(&["kdv", &p, "--t-end", "1"]), &["kdv.U"]);
     // a row of V longer than any matrix may be is refused while the text is read
     let row = vec!["\"cos(x)\""; 40].join(", ");
-    let p = write(dir.path(), &format!("[kdv]\nV = [[{row}]]\nperiod = \"2*pi\"\n"));
-    assert_refused(&run(&["kdv", &p, "--t-end", "1"]), &["kdv.V", "more than 32"]);
+    let p = write(
+        dir.path(),
+        &format!("[kdv]\nV = [[{row}]]\nperiod = \"2*pi\"\n"),
+    );
+    assert_refused(
+        &run(&["kdv", &p, "--t-end", "1"]),
+        &["kdv.V", "more than 32"],
+    );
     // a grid that does not resolve the data
     let p = write(
         dir.path(),

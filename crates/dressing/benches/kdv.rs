@@ -3,17 +3,24 @@
 //! `cargo bench -p dressing --bench kdv`). `bench/kdv_numpy.py` runs the same step in NumPy
 //! and compares.
 //!
-//! Output, two lines per case: `kdv-step d=D n=N h=H us=T allocs=A`, with T the minimum over
-//! 101 batches (each about 2 ms, short enough that some run without being preempted on a
-//! shared machine) of the time per step in µs and A the heap allocations per step (a
-//! counting allocator around the system one); `kdv-fft d=D n=N count=C us=T`, the time of the
-//! C = 8d² complex FFTs of length N that one step makes (4 evaluations of 𝓝, each d² inverse
-//! and d² forward), timed in the same way: the floor of the step. Arguments:
+//! Output, four lines per case, each time the minimum over 101 batches (each about 2 ms,
+//! short enough that some run without being preempted on a shared machine):
+//! - `kdv-step d=D n=N h=H us=T allocs=A`: the time per step of [`KdvSolver::step`] in µs for
+//!   the real field (the solver's paired layout) and A the heap allocations per step (a
+//!   counting allocator around the system one);
+//! - `kdv-step-complex d=D n=N h=H us=T`: the same field marked complex (all d² entries, complex
+//!   products);
+//! - `kdv-fft d=D n=N count=C us=T` and `kdv-fft-complex …`: the C complex FFTs of length N that
+//!   those steps make (4 evaluations of 𝓝, each an inverse and a forward FFT of every block:
+//!   d·⌈d/2⌉ blocks for the real field, d² for the complex one), the floor of the step.
+//!
+//! Arguments:
 //! - `--case D N`: only that case (repeatable);
 //! - `--dump D N STEPS`: instead of timing, print `STEPS` on the first line and then the
 //!   d²N Fourier coefficients after STEPS steps of h, one `re im` pair per line in the layout
 //!   of [`dressing::kdv::PeriodicField`] (entry-major, FFT order), for the comparison with
-//!   NumPy.
+//!   NumPy;
+//! - `--profile D N SECONDS`: only steps, for that long, for a profiler.
 
 use dressing::kdv::{FieldKind, Flow, Grid, KdvSolver, PeriodicField};
 use num_complex::Complex64;
@@ -64,9 +71,11 @@ fn u0(i: usize, j: usize, x: f64) -> f64 {
     }
 }
 
-fn setup(d: usize, n: usize) -> (KdvSolver, Vec<Complex64>) {
+/// The solver and the initial coefficients; `real = false` marks the same field complex, so
+/// that the solver takes the full layout (all d² entries, complex products).
+fn setup(d: usize, n: usize, real: bool) -> (KdvSolver, Vec<Complex64>) {
     let grid = Grid::new(n, 2.0 * PI).expect("grid");
-    let field = PeriodicField::from_fn(grid, d, FieldKind::Potential, |x, m| {
+    let field = PeriodicField::from_fn(grid.clone(), d, FieldKind::Potential, |x, m| {
         for i in 0..d {
             for j in 0..d {
                 m[(i, j)] = Complex64::new(u0(i, j, x), 0.0);
@@ -74,7 +83,16 @@ fn setup(d: usize, n: usize) -> (KdvSolver, Vec<Complex64>) {
         }
     })
     .expect("field");
+    let field = PeriodicField::from_coefficients(
+        grid,
+        d,
+        FieldKind::Potential,
+        field.coefficients().to_vec(),
+        real,
+    )
+    .expect("field");
     let solver = KdvSolver::new(&field, &Flow::Hierarchy(2)).expect("solver");
+    assert_eq!(solver.is_real(), real);
     (solver, field.coefficients().to_vec())
 }
 
@@ -107,30 +125,39 @@ fn time_min(mut f: impl FnMut(), batches: usize) -> (f64, f64) {
     (best, allocs as f64 / reps as f64)
 }
 
-/// Seconds per step (each from U(0), so that every step sees the same data; the first one
-/// computes and caches the φ-function coefficients of h) and allocations per step.
-fn time_step(d: usize, n: usize, batches: usize) -> (f64, f64) {
-    let (mut solver, y0) = setup(d, n);
+/// Seconds per step and allocations per step. The steps go on from U(0), which is taken
+/// again every 1000 steps (t = 0.1), so that every step sees nearly the same smooth data; the
+/// first one computes and caches the φ-function coefficients of h.
+fn time_step(d: usize, n: usize, real: bool, batches: usize) -> (f64, f64) {
+    let (mut solver, y0) = setup(d, n, real);
     let mut y = y0.clone();
+    let mut count = 0usize;
     time_min(
         || {
-            y.copy_from_slice(&y0);
+            count += 1;
+            if count.is_multiple_of(1000) {
+                y.copy_from_slice(&y0);
+            }
             solver.step(black_box(&mut y), H).expect("step");
         },
         batches,
     )
 }
 
-/// Seconds for the 8d² FFTs of length n of one step, in place with a scratch buffer.
-fn time_ffts(d: usize, n: usize, batches: usize) -> f64 {
+/// Seconds for the FFTs of length n that one step makes: 4 evaluations of 𝓝, each with an
+/// inverse and a forward FFT of every block (d·⌈d/2⌉ blocks of pairs of neighbours in a row
+/// for a real field, d² for a complex one), in place with a scratch buffer; the floor of the step.
+fn time_ffts(d: usize, n: usize, real: bool, batches: usize) -> f64 {
     let mut planner = rustfft::FftPlanner::<f64>::new();
     let (fwd, inv) = (planner.plan_fft_forward(n), planner.plan_fft_inverse(n));
     let len = fwd
         .get_inplace_scratch_len()
         .max(inv.get_inplace_scratch_len());
     let mut scratch = vec![Complex64::new(0.0, 0.0); len];
-    let (_, y0) = setup(d, n);
-    let mut y = y0.clone();
+    let (_, y0) = setup(d, n, real);
+    let blocks = if real { d * d.div_ceil(2) } else { d * d };
+    let mut y = y0[..blocks * n].to_vec();
+    let s = 1.0 / n as f64;
     time_min(
         || {
             for _ in 0..4 {
@@ -138,7 +165,7 @@ fn time_ffts(d: usize, n: usize, batches: usize) -> f64 {
                 fwd.process_with_scratch(black_box(&mut y), &mut scratch);
                 for z in y.iter_mut() {
                     // keep the values bounded
-                    *z /= n as f64;
+                    *z *= s;
                 }
             }
         },
@@ -161,7 +188,7 @@ fn main() {
             parse(&args, k + 2),
             parse(&args, k + 3),
         );
-        let (mut solver, mut y) = setup(d, n);
+        let (mut solver, mut y) = setup(d, n, true);
         for _ in 0..steps {
             solver.step(&mut y, H).expect("step");
         }
@@ -183,13 +210,38 @@ fn main() {
             .flat_map(|&d| [128usize, 256, 512].map(|n| (d, n)))
             .collect();
     }
+    if let Some(k) = args.iter().position(|a| a == "--profile") {
+        // steps only, for a profiler: D N SECONDS
+        let (d, n, secs) = (
+            parse(&args, k + 1),
+            parse(&args, k + 2),
+            parse(&args, k + 3),
+        );
+        let (mut solver, y0) = setup(d, n, true);
+        let mut y = y0.clone();
+        let t = Instant::now();
+        while t.elapsed().as_secs() < secs as u64 {
+            for _ in 0..1000 {
+                y.copy_from_slice(&y0);
+                solver.step(black_box(&mut y), H).expect("step");
+            }
+        }
+        return;
+    }
     for (d, n) in cases {
-        let (t, allocs) = time_step(d, n, 101);
+        let (t, allocs) = time_step(d, n, true, 101);
         println!(
             "kdv-step d={d} n={n} h={H:e} us={:.3} allocs={allocs:.2}",
             t * 1e6
         );
-        let t = time_ffts(d, n, 101);
-        println!("kdv-fft d={d} n={n} count={} us={:.3}", 8 * d * d, t * 1e6);
+        let (t, _) = time_step(d, n, false, 101);
+        println!("kdv-step-complex d={d} n={n} h={H:e} us={:.3}", t * 1e6);
+        for (real, count, label) in [
+            (true, 8 * d * d.div_ceil(2), "kdv-fft"),
+            (false, 8 * d * d, "kdv-fft-complex"),
+        ] {
+            let t = time_ffts(d, n, real, 101);
+            println!("{label} d={d} n={n} count={count} us={:.3}", t * 1e6);
+        }
     }
 }

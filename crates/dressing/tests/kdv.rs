@@ -118,18 +118,83 @@ fn commutator_flow_is_conjugation() {
     let cm = CMat::from_fn(3, 3, |i, j| {
         c(0.3 * (i as f64 - j as f64) + if i == j { 0.5 } else { 0.1 })
     });
-    let t = 0.7;
-    let w = run_to(&v, &Flow::Commutator(cm.clone()), t, &KdvOptions::default());
-    let e = (&cm * c(t)).exp();
-    let ei = (&cm * c(-t)).exp();
+    let (err, _) = conjugation_error(&v, &cm, 0.7);
+    // step-doubling control at rtol 1e-11 over a few dozen steps
+    assert!(err < 1e-9, "{err}");
+}
+
+/// The largest distance over the grid between the commutator flow's V(t) and the conjugation
+/// e^{−tC} V(0) e^{tC} that solves it, and whether the run kept V real.
+fn conjugation_error(v: &PeriodicField, cm: &CMat, t: f64) -> (f64, bool) {
+    let w = run_to(v, &Flow::Commutator(cm.clone()), t, &KdvOptions::default());
+    let e = (cm * c(t)).exp();
+    let ei = (cm * c(-t)).exp();
     let err = v
         .samples()
         .iter()
         .zip(w.samples())
         .map(|(a, b)| (&ei * a * &e - b).norm())
         .fold(0.0, f64::max);
-    // step-doubling control at rtol 1e-11 over a few dozen steps
+    (err, w.is_real())
+}
+
+#[test]
+fn commutator_flow_with_a_complex_c_makes_a_real_v_complex() {
+    // V real, C complex: V(t) = e^{−tC} V(0) e^{tC} is complex, and the run must not keep it
+    // real
+    let v = random_field(2, 32, 3, FieldKind::V, 5, 1.0);
+    assert!(v.is_real());
+    let cm = CMat::from_fn(2, 2, |i, j| match (i, j) {
+        (0, 0) => Complex64::new(0.0, 0.5),
+        (0, 1) => Complex64::new(0.2, 0.3),
+        (1, 0) => Complex64::new(0.0, 0.0),
+        _ => Complex64::new(0.1, -0.3),
+    });
+    let (err, real) = conjugation_error(&v, &cm, 0.7);
+    assert!(!real);
+    // as for a real C
     assert!(err < 1e-9, "{err}");
+}
+
+#[test]
+fn the_real_solver_agrees_with_the_complex_one() {
+    // a real field stepped in the paired layout (a + ib for neighbouring entries of a row),
+    // against the same field marked complex (every entry its own block): 200 steps of t2 and
+    // t3 agree to rounding
+    for (d, k, h) in [(2usize, 2usize, 1e-3), (3, 3, 1e-5)] {
+        let u = random_field(d, 64, 4, FieldKind::Potential, 40 + d as u64, 0.8);
+        let z = PeriodicField::from_coefficients(
+            u.grid().clone(),
+            d,
+            FieldKind::Potential,
+            u.coefficients().to_vec(),
+            false,
+        )
+        .unwrap();
+        let flow = Flow::Hierarchy(k);
+        let mut real = KdvSolver::new(&u, &flow).unwrap();
+        let mut complex = KdvSolver::new(&z, &flow).unwrap();
+        assert!(real.is_real() && !complex.is_real());
+        let (mut a, mut b) = (u.coefficients().to_vec(), z.coefficients().to_vec());
+        for _ in 0..200 {
+            real.step(&mut a, h).unwrap();
+            complex.step(&mut b, h).unwrap();
+        }
+        let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let err = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).norm())
+            .fold(0.0, f64::max);
+        // 200 steps, each a few ulps apart, growing at most linearly
+        assert!(err <= 1e-13 * scale, "t{k} d={d}: {err:e} of {scale:e}");
+        // and the real solver refuses to run a complex field
+        let r = real.run(&z, &[h], &KdvOptions::default(), &mut |_| {});
+        assert!(
+            matches!(r, Err(dressing::kdv::KdvError::ComplexField)),
+            "{r:?}"
+        );
+    }
 }
 
 #[test]

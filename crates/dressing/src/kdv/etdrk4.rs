@@ -5,6 +5,7 @@
 
 use super::field::PeriodicField;
 use super::flow::{Flow, Rhs};
+use super::kernels;
 use super::KdvError;
 use num_complex::Complex64;
 use std::collections::HashMap;
@@ -27,8 +28,10 @@ const CONTOUR_POINTS: usize = 32;
 
 impl Coefficients {
     /// Kassam–Trefethen's formulas, each averaged over a circle of radius 1 around z = h𝓛
-    /// (the cancellation of the closed forms near z = 0 never occurs on the circle).
-    fn new(linear: &[Complex64], h: f64) -> Self {
+    /// (the cancellation of the closed forms near z = 0 never occurs on the circle); the
+    /// factors of 𝓝, q, f₁, f₂ and f₃, times `factor` at each position if given (the part of 𝓝
+    /// that is a multiplier per position, applied here once instead of at each evaluation).
+    fn new(linear: &[Complex64], h: f64, factor: Option<&[Complex64]>) -> Self {
         let m = linear.len();
         let mut c = Coefficients {
             e: Vec::with_capacity(m),
@@ -43,7 +46,8 @@ impl Coefficients {
                 Complex64::from_polar(1.0, 2.0 * PI * (j as f64 + 0.5) / CONTOUR_POINTS as f64)
             })
             .collect();
-        for &l in linear {
+        for (p, &l) in linear.iter().enumerate() {
+            let g = factor.map_or(Complex64::new(1.0, 0.0), |f| f[p]);
             let z = l * h;
             let (mut q, mut f1, mut f2, mut f3) = (
                 Complex64::new(0.0, 0.0),
@@ -63,10 +67,10 @@ impl Coefficients {
             let s = h / CONTOUR_POINTS as f64;
             c.e.push(z.exp());
             c.e2.push((z * 0.5).exp());
-            c.q.push(q * s);
-            c.f1.push(f1 * s);
-            c.f2.push(2.0 * (f2 * s));
-            c.f3.push(f3 * s);
+            c.q.push(q * s * g);
+            c.f1.push(f1 * s * g);
+            c.f2.push(2.0 * (f2 * s) * g);
+            c.f3.push(f3 * s * g);
         }
         c
     }
@@ -125,38 +129,58 @@ pub struct KdvRun {
 }
 
 /// ETDRK4 for one flow on one grid.
+///
+/// For a real field and a flow that keeps it real ([`Flow::keeps_real`]) the solver is real
+/// ([`KdvSolver::is_real`]): for the flows of (vt) it steps the coefficients of a + ib for
+/// the pairs (a, b) of neighbouring entries of each row, with about half the FFTs of a complex
+/// field; for the commutator and nonlocal flows it makes the coefficients those of a real
+/// field after each step.
 #[derive(Debug, Clone)]
 pub struct KdvSolver {
     rhs: Rhs,
     cache: HashMap<u64, Coefficients>,
     flow: Flow,
+    real: bool,
+    /// d²n, the length of the coefficients of a field.
+    full: usize,
+    /// The coefficients of [`KdvSolver::step`] in the solver's layout.
+    inner: Vec<Complex64>,
     // work arrays
     nv: Vec<Complex64>,
     na: Vec<Complex64>,
     nb: Vec<Complex64>,
     nc: Vec<Complex64>,
-    a: Vec<Complex64>,
-    b: Vec<Complex64>,
-    c: Vec<Complex64>,
+    /// e₂y, ey, e₂a and a stage a, b or c.
+    t: Vec<Complex64>,
+    u: Vec<Complex64>,
+    ea: Vec<Complex64>,
+    stage: Vec<Complex64>,
 }
 
 impl KdvSolver {
-    /// A solver for `flow` on fields shaped like `like` (grid, dimension and kind).
+    /// A solver for `flow` on fields shaped like `like` (grid, dimension and kind), real when
+    /// `like` is real and the flow keeps real fields real.
     pub fn new(like: &PeriodicField, flow: &Flow) -> Result<Self, KdvError> {
-        let rhs = Rhs::new(like.grid(), like.dim(), like.kind(), flow)?;
-        let size = like.coefficients().len();
+        let real = like.is_real() && flow.keeps_real();
+        let rhs = Rhs::new(like.grid(), like.dim(), like.kind(), flow, real)?;
+        let full = like.coefficients().len();
+        let size = rhs.blocks * like.grid().points();
         let z = vec![Complex64::new(0.0, 0.0); size];
         Ok(KdvSolver {
             rhs,
             cache: HashMap::new(),
             flow: flow.clone(),
+            real,
+            full,
+            inner: z.clone(),
             nv: z.clone(),
             na: z.clone(),
             nb: z.clone(),
             nc: z.clone(),
-            a: z.clone(),
-            b: z.clone(),
-            c: z,
+            t: z.clone(),
+            u: z.clone(),
+            ea: z.clone(),
+            stage: z,
         })
     }
 
@@ -166,54 +190,113 @@ impl KdvSolver {
             if self.cache.len() > 64 {
                 self.cache.clear();
             }
-            let co = Coefficients::new(&self.rhs.linear, h);
+            let co = Coefficients::new(&self.rhs.linear, h, self.rhs.stage_factor());
             self.cache.insert(h.to_bits(), co);
         }
     }
 
-    /// One ETDRK4 step of size h, in place on the coefficients `y`.
+    /// Whether the solver is real: it takes the fields it steps as real ones.
+    pub fn is_real(&self) -> bool {
+        self.real
+    }
+
+    /// One ETDRK4 step of size h, in place on the coefficients `y` (d²n, the layout of
+    /// [`PeriodicField`]). A real solver takes them as those of a real field (the result is
+    /// exactly one: ĉ_{−m} = conj ĉ_m).
     pub fn step(&mut self, y: &mut [Complex64], h: f64) -> Result<(), KdvError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(KdvError::Step(h));
         }
-        if y.len() != self.nv.len() {
+        if y.len() != self.full {
             return Err(KdvError::Length {
-                expected: self.nv.len(),
+                expected: self.full,
                 got: y.len(),
             });
         }
+        let mut inner = std::mem::take(&mut self.inner);
+        self.rhs.gather(y, &mut inner);
+        let done = self.step_inner(&mut inner, h);
+        self.rhs.scatter(&inner, y);
+        self.inner = inner;
+        done
+    }
+
+    /// One step (Cox–Matthews ETDRK4: three stages a, b, c and the combination) on
+    /// coefficients in the solver's layout (blocks of n coefficients).
+    fn step_inner(&mut self, y: &mut [Complex64], h: f64) -> Result<(), KdvError> {
         let n = self.rhs.linear.len();
         self.prepare(h);
         let co = &self.cache[&h.to_bits()];
+        // a flow whose 𝓝 reads y alone gets the stages a, b, c written into its input
+        let direct = self.rhs.has_direct_input();
         let (nv, na, nb, nc) = (&mut self.nv, &mut self.na, &mut self.nb, &mut self.nc);
-        let (a, b, c) = (&mut self.a, &mut self.b, &mut self.c);
-        self.rhs.nonlinear(y, nv)?;
-        half_step(co, n, y, nv, a);
-        self.rhs.nonlinear(a, na)?;
-        half_step(co, n, y, na, b);
-        self.rhs.nonlinear(b, nb)?;
-        // per block of n coefficients (one matrix entry), position by position
-        for (cb, (ab, (nbb, nvb))) in c
-            .chunks_mut(n)
-            .zip(a.chunks(n).zip(nb.chunks(n).zip(nv.chunks(n))))
+        let (t, u, ea, stage) = (&mut self.t, &mut self.u, &mut self.ea, &mut self.stage);
+        self.rhs.nonlinear_unscaled(y, nv)?;
+        // t = e₂y (stages a and b), u = ey (the combination); all per block of n
+        for ((yb, tb), ub) in y.chunks(n).zip(t.chunks_mut(n)).zip(u.chunks_mut(n)) {
+            kernels::start(&co.e2, &co.e, yb, tb, ub);
+        }
+        // a = t + q𝓝(y), and e₂a for the stage c
+        let dest: &mut [Complex64] = if direct { self.rhs.input() } else { stage };
+        for (((tb, nvb), db), eab) in t
+            .chunks(n)
+            .zip(nv.chunks(n))
+            .zip(dest.chunks_mut(n))
+            .zip(ea.chunks_mut(n))
         {
-            for (p, c) in cb.iter_mut().enumerate() {
-                *c = co.e2[p] * ab[p] + co.q[p] * (2.0 * nbb[p] - nvb[p]);
-            }
+            kernels::stage_a(tb, &co.q, nvb, &co.e2, db, eab);
         }
-        self.rhs.nonlinear(c, nc)?;
-        for (yb, (((nv, na), nb), nc)) in y.chunks_mut(n).zip(
-            nv.chunks(n)
-                .zip(na.chunks(n))
-                .zip(nb.chunks(n))
-                .zip(nc.chunks(n)),
-        ) {
-            for (p, y) in yb.iter_mut().enumerate() {
-                *y =
-                    co.e[p] * *y + co.f1[p] * nv[p] + co.f2[p] * (na[p] + nb[p]) + co.f3[p] * nc[p];
-            }
+        if direct {
+            self.rhs.nonlinear_from_input(na);
+        } else {
+            self.rhs.nonlinear_unscaled(stage, na)?;
         }
-        Ok(())
+        // b = t + q𝓝(a)
+        let dest: &mut [Complex64] = if direct { self.rhs.input() } else { stage };
+        for ((tb, nab), db) in t.chunks(n).zip(na.chunks(n)).zip(dest.chunks_mut(n)) {
+            kernels::stage_b(tb, &co.q, nab, db);
+        }
+        if direct {
+            self.rhs.nonlinear_from_input(nb);
+        } else {
+            self.rhs.nonlinear_unscaled(stage, nb)?;
+        }
+        // c = e₂a + q(2𝓝(b) − 𝓝(y))
+        let dest: &mut [Complex64] = if direct { self.rhs.input() } else { stage };
+        for (((eab, nbb), nvb), db) in ea
+            .chunks(n)
+            .zip(nb.chunks(n))
+            .zip(nv.chunks(n))
+            .zip(dest.chunks_mut(n))
+        {
+            kernels::stage_c(eab, &co.q, nbb, nvb, db);
+        }
+        if direct {
+            self.rhs.nonlinear_from_input(nc);
+        } else {
+            self.rhs.nonlinear_unscaled(stage, nc)?;
+        }
+        let last = kernels::Last {
+            f1: &co.f1,
+            f2: &co.f2,
+            f3: &co.f3,
+        };
+        let mut finite = true;
+        for (((((yb, ub), nvb), nab), nbb), ncb) in y
+            .chunks_mut(n)
+            .zip(u.chunks(n))
+            .zip(nv.chunks(n))
+            .zip(na.chunks(n))
+            .zip(nb.chunks(n))
+            .zip(nc.chunks(n))
+        {
+            finite &= kernels::last_stage(&last, ub, nvb, nab, nbb, ncb, yb);
+        }
+        if finite {
+            Ok(())
+        } else {
+            Err(KdvError::BlowUp)
+        }
     }
 
     /// Integrate from `initial` (at t = 0) through the increasing times `times` (each > 0),
@@ -228,11 +311,14 @@ impl KdvSolver {
         opts: &KdvOptions,
         progress: &mut dyn FnMut(f64),
     ) -> Result<KdvRun, KdvError> {
-        if initial.coefficients().len() != self.nv.len() {
+        if initial.coefficients().len() != self.full {
             return Err(KdvError::Length {
-                expected: self.nv.len(),
+                expected: self.full,
                 got: initial.coefficients().len(),
             });
+        }
+        if self.real && !initial.is_real() {
+            return Err(KdvError::ComplexField);
         }
         if times.is_empty()
             || times.iter().any(|t| !(t.is_finite() && *t > 0.0))
@@ -257,12 +343,14 @@ impl KdvSolver {
             });
         }
         let mut field = initial.clone();
+        // a real field stays real under a flow that keeps real fields real
+        field.set_real(initial.is_real() && self.flow.keeps_real());
         let scale0 = initial.max_coefficient().max(f64::MIN_POSITIVE);
         let mut run = KdvRun {
             flow: self.flow.clone(),
             snapshots: vec![Snapshot {
                 t: 0.0,
-                field: initial.clone(),
+                field: field.clone(),
             }],
             steps: 0,
             rejected: 0,
@@ -274,8 +362,11 @@ impl KdvSolver {
             Some(h) => h,
             None => initial_step(self, &field, times[times.len() - 1])?,
         };
-        let mut y2 = field.coefficients().to_vec();
-        let mut y1 = y2.clone();
+        // the current coefficients and two work arrays, in the solver's layout
+        let mut cur = self.inner.clone();
+        self.rhs.gather(field.coefficients(), &mut cur);
+        let mut y2 = cur.clone();
+        let mut y1 = cur.clone();
         let mut attempts = 0usize;
         for &t_out in times {
             while t < t_out {
@@ -290,22 +381,19 @@ impl KdvSolver {
                 let last = t + h >= t_out * (1.0 - 4.0 * f64::EPSILON);
                 let hh = if last { t_out - t } else { h };
                 let outcome = if opts.fixed_step.is_some() {
-                    y2.copy_from_slice(field.coefficients());
-                    self.step(&mut y2, hh).map(|_| 0.0)
+                    y2.copy_from_slice(&cur);
+                    self.step_inner(&mut y2, hh).map(|_| 0.0)
                 } else {
                     // step doubling: one step of hh against two of hh/2
-                    y1.copy_from_slice(field.coefficients());
-                    y2.copy_from_slice(field.coefficients());
-                    self.step(&mut y1, hh)
-                        .and_then(|_| self.step(&mut y2, 0.5 * hh))
-                        .and_then(|_| self.step(&mut y2, 0.5 * hh))
+                    y1.copy_from_slice(&cur);
+                    y2.copy_from_slice(&cur);
+                    self.step_inner(&mut y1, hh)
+                        .and_then(|_| self.step_inner(&mut y2, 0.5 * hh))
+                        .and_then(|_| self.step_inner(&mut y2, 0.5 * hh))
                         .map(|_| {
-                            let scale = y2.iter().map(|z| z.norm()).fold(0.0, f64::max);
-                            let diff = y1
-                                .iter()
-                                .zip(&y2)
-                                .map(|(a, b)| (a - b).norm())
-                                .fold(0.0, f64::max);
+                            // the norms of the field's own coefficients, in any layout
+                            let scale = self.rhs.max_coefficient(&y2, None);
+                            let diff = self.rhs.max_coefficient(&y1, Some(&y2));
                             // the error of the half steps is about diff/15 (order 4)
                             diff / 15.0 / (opts.rtol * scale.max(scale0 * 1e-3))
                         })
@@ -326,8 +414,9 @@ impl KdvSolver {
                             *b = (*b * 16.0 - a) / 15.0;
                         }
                     }
-                    field.coefficients_mut().copy_from_slice(&y2);
+                    self.rhs.scatter(&y2, field.coefficients_mut());
                     field.project_real();
+                    self.rhs.gather(field.coefficients(), &mut cur);
                     t = if last { t_out } else { t + hh };
                     run.steps += 1;
                     progress(t);
@@ -371,28 +460,13 @@ impl KdvSolver {
     }
 }
 
-/// `out = e^{h𝓛/2} y + h φ₁(h𝓛/2) 𝓝`, position by position in each block of n (the stages
-/// a and b of the step).
-fn half_step(
-    co: &Coefficients,
-    n: usize,
-    y: &[Complex64],
-    nl: &[Complex64],
-    out: &mut [Complex64],
-) {
-    for (ob, (yb, nb)) in out.chunks_mut(n).zip(y.chunks(n).zip(nl.chunks(n))) {
-        for (((o, y), nl), (e2, q)) in ob.iter_mut().zip(yb).zip(nb).zip(co.e2.iter().zip(&co.q)) {
-            *o = e2 * y + q * nl;
-        }
-    }
-}
-
 /// A power of two near `0.01 / max|𝓝(y)|/|y|`, capped by the span and by the stability of the
 /// explicit part for flows without a linear part.
 fn initial_step(s: &mut KdvSolver, field: &PeriodicField, span: f64) -> Result<f64, KdvError> {
-    let y = field.coefficients();
+    let mut y = s.inner.clone();
+    s.rhs.gather(field.coefficients(), &mut y);
     let mut ny = vec![Complex64::new(0.0, 0.0); y.len()];
-    s.rhs.nonlinear(y, &mut ny)?;
+    s.rhs.nonlinear(&y, &mut ny)?;
     let a = y.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let b = ny.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let guess = if b > 0.0 && a > 0.0 {

@@ -299,6 +299,11 @@ impl PeriodicField {
         self.real
     }
 
+    /// Mark the field real or not (a run marks its fields real when the flow keeps them so).
+    pub(crate) fn set_real(&mut self, real: bool) {
+        self.real = real;
+    }
+
     /// The Fourier coefficients (see the type's documentation).
     pub fn coefficients(&self) -> &[Complex64] {
         &self.hat

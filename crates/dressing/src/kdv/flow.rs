@@ -3,6 +3,7 @@
 //! (the term `V_{2k−1}` of (vt)), the rest is evaluated pseudo-spectrally with the 2/3 rule.
 
 use super::field::{FieldKind, Grid};
+use super::kernels::{self, row_pairs, Term};
 use super::symbolic::{self, DiffPoly};
 use super::KdvError;
 use crate::linalg::CMat;
@@ -33,14 +34,34 @@ impl Flow {
             Flow::Nonlocal(_) => "nonlocal".into(),
         }
     }
+
+    /// Whether the flow takes real fields to real fields: the flows of (vt) always (their
+    /// coefficients are rational), the commutator and nonlocal flows when C is real.
+    pub fn keeps_real(&self) -> bool {
+        match self {
+            Flow::Hierarchy(_) => true,
+            Flow::Commutator(c) | Flow::Nonlocal(c) => c.iter().all(|z| z.im == 0.0),
+        }
+    }
 }
 
 /// The right-hand side of a flow on one grid, with its work arrays.
+///
+/// It acts on blocks of n Fourier coefficients (FFT order): one block per entry
+/// ([`Layout::Full`]), or, for real fields, one block per pair of neighbouring entries (a, b)
+/// of a row, holding the coefficients of the complex function a + ib ([`Layout::Rows`]). The
+/// FFT of a + ib gives the samples of a and b at once, and every multiplier of the scheme is
+/// the same for all entries at each mode, so it acts on a + ib as on a and b: about half the
+/// FFTs and half the coefficients of the full layout.
 #[derive(Debug, Clone)]
 pub(crate) struct Rhs {
     grid: Grid,
     d: usize,
     op: Op,
+    /// Where the entries sit.
+    layout: Layout,
+    /// Blocks of n coefficients: d², or d·⌈d/2⌉ in [`Layout::Rows`].
+    pub(crate) blocks: usize,
     /// 𝓛 per Fourier position (the same for every entry).
     pub(crate) linear: Vec<Complex64>,
     letters: Vec<Vec<Complex64>>,
@@ -78,6 +99,7 @@ impl Factor {
     /// `dst = factor · src` for each block of n coefficients.
     fn apply(&self, n: usize, src: &[Complex64], dst: &mut [Complex64]) {
         match self {
+            Factor::Scalar(f) if *f == 1.0 => dst.copy_from_slice(src),
             Factor::Scalar(f) => {
                 for (d, s) in dst.iter_mut().zip(src) {
                     *d = s * *f;
@@ -94,54 +116,116 @@ impl Factor {
     }
 }
 
-/// Pointwise matrix product `out = a·b` of entry-major fields (n points per entry).
-fn mul_points(d: usize, n: usize, a: &[Complex64], b: &[Complex64], out: &mut [Complex64]) {
-    out.fill(Complex64::new(0.0, 0.0));
+/// How the entries of a d×d field sit in its blocks of n values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Layout {
+    /// One block per entry: (i, j) is block i·d + j.
+    Full,
+    /// For real fields, one block per pair of neighbours in a row: the entries (i, 2c) and
+    /// (i, 2c + 1) are the real and imaginary parts of block i·⌈d/2⌉ + c (for odd d the last
+    /// column is alone in its block, with imaginary part 0).
+    Rows,
+}
+
+impl Layout {
+    /// Blocks per row of the matrix.
+    fn per_row(self, d: usize) -> usize {
+        match self {
+            Layout::Full => d,
+            Layout::Rows => d.div_ceil(2),
+        }
+    }
+}
+
+/// `out = c·(a·b)` (or `out += c·(a·b)` with `acc`), the pointwise matrix product of two
+/// fields of n points per block in `layout`, a product of blocks at a time (each a loop over
+/// the points that the compiler vectorises). In [`Layout::Rows`] the entry a_ik is real, the
+/// real or imaginary part of a block, and multiplies the pair (b_{k,2c}, b_{k,2c+1}) of
+/// block (k, c), which is the pair (i, 2c), (i, 2c + 1) of the product.
+#[allow(clippy::too_many_arguments)]
+fn mul_points(
+    layout: Layout,
+    d: usize,
+    n: usize,
+    a: &[Complex64],
+    b: &[Complex64],
+    c: f64,
+    acc: bool,
+    out: &mut [Complex64],
+) {
+    let w = layout.per_row(d);
     for i in 0..d {
-        for k in 0..d {
-            let ab = &a[(i * d + k) * n..(i * d + k + 1) * n];
-            for j in 0..d {
-                let bb = &b[(k * d + j) * n..(k * d + j + 1) * n];
-                let o = &mut out[(i * d + j) * n..(i * d + j + 1) * n];
-                for ((o, x), y) in o.iter_mut().zip(ab).zip(bb) {
-                    *o += x * y;
+        for col in 0..w {
+            let o = &mut out[(i * w + col) * n..][..n];
+            match layout {
+                Layout::Full => {
+                    if !acc {
+                        o.fill(Complex64::new(0.0, 0.0));
+                    }
+                    for k in 0..d {
+                        let ab = &a[(i * w + k) * n..][..n];
+                        let bb = &b[(k * w + col) * n..][..n];
+                        for ((o, x), y) in o.iter_mut().zip(ab).zip(bb) {
+                            *o += *x * *y * c;
+                        }
+                    }
+                }
+                Layout::Rows => {
+                    // a_ik is the real or imaginary part of block (i, k/2); two k per pass
+                    let term = |k: usize| Term {
+                        x: &a[(i * w + k / 2) * n..][..n],
+                        imaginary: k % 2 == 1,
+                        y: &b[(k * w + col) * n..][..n],
+                    };
+                    for k in (0..d).step_by(2) {
+                        let first = !acc && k == 0;
+                        row_pairs(o, first, c, term(k), (k + 1 < d).then(|| term(k + 1)));
+                    }
                 }
             }
         }
     }
 }
 
-/// Pointwise `out += c·(a·b)` of entry-major fields (n points per entry): the sums of
-/// [`mul_points`] in the same order, on a stack buffer per chunk of points, so that `out`
-/// is read and written once.
-fn mul_points_acc(
+/// `out = Σ c·w` over the words w of a differential polynomial, each the pointwise matrix
+/// product of its letters' samples (`tmp`, `tmp2`: work arrays of the same size).
+#[allow(clippy::too_many_arguments)]
+fn sum_words(
+    layout: Layout,
     d: usize,
     n: usize,
-    a: &[Complex64],
-    b: &[Complex64],
-    c: f64,
+    letters: &[Vec<Complex64>],
+    terms: &[(Vec<usize>, f64)],
+    tmp: &mut Vec<Complex64>,
+    tmp2: &mut Vec<Complex64>,
     out: &mut [Complex64],
 ) {
-    const CHUNK: usize = 64;
-    for i in 0..d {
-        for j in 0..d {
-            let o = &mut out[(i * d + j) * n..(i * d + j + 1) * n];
-            for (q, oc) in o.chunks_mut(CHUNK).enumerate() {
-                let mut s = [Complex64::new(0.0, 0.0); CHUNK];
-                let s = &mut s[..oc.len()];
-                let at = q * CHUNK;
-                for k in 0..d {
-                    let ab = &a[(i * d + k) * n + at..][..oc.len()];
-                    let bb = &b[(k * d + j) * n + at..][..oc.len()];
-                    for ((s, x), y) in s.iter_mut().zip(ab).zip(bb) {
-                        *s += x * y;
-                    }
-                }
-                for (o, s) in oc.iter_mut().zip(s.iter()) {
-                    *o += s * c;
+    // the first word writes `out`, the others add to it
+    let mut first = true;
+    for (word, c) in terms {
+        match word[..] {
+            // in either layout a block is a linear image of its entries
+            [a] => {
+                for (o, t) in out.iter_mut().zip(&letters[a]) {
+                    *o = if first { *t * *c } else { *o + *t * *c };
                 }
             }
+            [a, b] => mul_points(layout, d, n, &letters[a], &letters[b], *c, !first, out),
+            [a, b, .., z] => {
+                mul_points(layout, d, n, &letters[a], &letters[b], 1.0, false, tmp);
+                for &l in &word[2..word.len() - 1] {
+                    mul_points(layout, d, n, tmp, &letters[l], 1.0, false, tmp2);
+                    std::mem::swap(tmp, tmp2);
+                }
+                mul_points(layout, d, n, tmp, &letters[z], *c, !first, out);
+            }
+            // the flows have no constant term (a word without letters adds nothing)
+            [] => continue,
         }
+        first = false;
+    }
+    if first {
+        out.fill(Complex64::new(0.0, 0.0));
     }
 }
 
@@ -164,14 +248,24 @@ fn with_constant(d: usize, n: usize, a: &[Complex64], c: &CMat, sign: f64, out: 
 }
 
 impl Rhs {
+    /// The right-hand side of `flow` for d×d fields of `kind` on `grid`, in the paired
+    /// layout if `real` (for real fields; it is taken by the flows of (vt), whose multipliers
+    /// act mode by mode, while the commutator and nonlocal flows, which mix the entries, keep
+    /// the full layout).
     pub(crate) fn new(
         grid: &Grid,
         d: usize,
         kind: FieldKind,
         flow: &Flow,
+        real: bool,
     ) -> Result<Self, KdvError> {
         let n = grid.points();
-        let size = d * d * n;
+        let layout = if real && matches!(flow, Flow::Hierarchy(_)) {
+            Layout::Rows
+        } else {
+            Layout::Full
+        };
+        let blocks = d * layout.per_row(d);
         let check_c = |c: &CMat| -> Result<(), KdvError> {
             if c.nrows() != d || c.ncols() != d {
                 return Err(KdvError::Shape {
@@ -204,7 +298,7 @@ impl Rhs {
                         // (vt) is local in V_x; a bare V would be a nonlocal flow of U
                         return Err(KdvError::FlowOrder(*k));
                     }
-                    let idx = w
+                    let idx: Vec<usize> = w
                         .iter()
                         .map(|l| match orders.iter().position(|o| o == l) {
                             Some(i) => i,
@@ -231,7 +325,8 @@ impl Rhs {
                             (l as u32, 1.0)
                         };
                         if e == 0 {
-                            Factor::Scalar(f)
+                            // folded into the coefficients of the words below
+                            Factor::Scalar(1.0)
                         } else {
                             Factor::PerMode(
                                 grid.kappa()
@@ -241,7 +336,19 @@ impl Rhs {
                             )
                         }
                     })
-                    .collect();
+                    .collect::<Vec<_>>();
+                // a letter without a derivative is y itself times a number (1/2 for U/2):
+                // that number goes into the coefficient of each word, once per occurrence
+                // (a power of two: the same products, exactly)
+                if potential {
+                    for (word, c) in terms.iter_mut() {
+                        for &l in word.iter() {
+                            if orders[l] == 1 {
+                                *c *= 0.5;
+                            }
+                        }
+                    }
+                }
                 // U_t = 2D P_k for a potential; 1/n normalises the FFT
                 let s = 1.0 / n as f64;
                 let cut = n / 3;
@@ -280,19 +387,125 @@ impl Rhs {
         };
         let nletters = match &op {
             Op::Local { orders, .. } => orders.len(),
-            _ => 3,
+            Op::Commutator(_) => 0,
+            Op::Nonlocal(_) => 3,
         };
+        let zeros = vec![Complex64::new(0.0, 0.0); blocks * n];
         Ok(Rhs {
             grid: grid.clone(),
             d,
             op,
+            layout,
+            blocks,
             linear,
-            letters: vec![vec![Complex64::new(0.0, 0.0); size]; nletters],
-            acc: vec![Complex64::new(0.0, 0.0); size],
-            tmp: vec![Complex64::new(0.0, 0.0); size],
-            tmp2: vec![Complex64::new(0.0, 0.0); size],
+            letters: vec![zeros.clone(); nletters],
+            acc: zeros.clone(),
+            tmp: zeros.clone(),
+            tmp2: zeros,
             scratch: vec![Complex64::new(0.0, 0.0); grid.scratch_len()],
         })
+    }
+
+    /// The coefficients `inner` of this layout from the full coefficients `full` (in
+    /// [`Layout::Rows`] those of a + ib for the pairs of entries a, b).
+    pub(crate) fn gather(&self, full: &[Complex64], inner: &mut [Complex64]) {
+        let (d, n) = (self.d, self.grid.points());
+        if self.layout == Layout::Full {
+            inner.copy_from_slice(full);
+            return;
+        }
+        let w = self.layout.per_row(d);
+        for i in 0..d {
+            for col in 0..w {
+                let z = &mut inner[(i * w + col) * n..][..n];
+                let a = &full[(i * d + 2 * col) * n..][..n];
+                if 2 * col + 1 == d {
+                    z.copy_from_slice(a);
+                } else {
+                    kernels::pack_pair(a, &full[(i * d + 2 * col + 1) * n..][..n], z);
+                }
+            }
+        }
+    }
+
+    /// The full coefficients `full` from those of this layout (in [`Layout::Rows`] those of
+    /// a real field: â_k = (ẑ_k + conj ẑ_{−k})/2, b̂_k = (ẑ_k − conj ẑ_{−k})/2i).
+    pub(crate) fn scatter(&self, inner: &[Complex64], full: &mut [Complex64]) {
+        let (d, n) = (self.d, self.grid.points());
+        if self.layout == Layout::Full {
+            full.copy_from_slice(inner);
+            return;
+        }
+        let w = self.layout.per_row(d);
+        for i in 0..d {
+            for col in 0..w {
+                let z = &inner[(i * w + col) * n..][..n];
+                let (a, b) = full[(i * d + 2 * col) * n..].split_at_mut(n);
+                // the last column of an odd d is alone in its block (and b may be empty)
+                let b = if 2 * col + 1 < d {
+                    Some(&mut b[..n])
+                } else {
+                    None
+                };
+                kernels::unpack_pair(z, a, b);
+            }
+        }
+    }
+
+    /// The largest modulus of the field's Fourier coefficients (of all entries, as in
+    /// [`crate::kdv::PeriodicField::max_coefficient`]) for the coefficients `x` of this
+    /// layout, or of `x − y`.
+    pub(crate) fn max_coefficient(&self, x: &[Complex64], y: Option<&[Complex64]>) -> f64 {
+        let at = |p: usize| y.map_or(x[p], |y| x[p] - y[p]);
+        if self.layout == Layout::Full {
+            return (0..x.len()).map(|p| at(p).norm()).fold(0.0, f64::max);
+        }
+        let (d, n) = (self.d, self.grid.points());
+        let w = self.layout.per_row(d);
+        let mut m = 0.0f64;
+        for i in 0..d {
+            for col in 0..w {
+                let base = (i * w + col) * n;
+                let pair = 2 * col + 1 < d;
+                for k in 0..n {
+                    let j = if k == 0 { 0 } else { n - k };
+                    let (p, q) = (at(base + k), at(base + j).conj());
+                    m = m.max(((p + q) * 0.5).norm());
+                    if pair {
+                        m = m.max(((p - q) * 0.5).norm());
+                    }
+                }
+            }
+        }
+        m
+    }
+
+    /// The factor per Fourier position by which [`Rhs::nonlinear_unscaled`] falls short of 𝓝
+    /// (for the flows of (vt): 1/n, D and 2 for a potential, the 2/3 rule), for the step to
+    /// fold into its coefficients; `None` where it gives 𝓝 itself.
+    pub(crate) fn stage_factor(&self) -> Option<&[Complex64]> {
+        match &self.op {
+            Op::Local { out_factor, .. } => Some(out_factor),
+            _ => None,
+        }
+    }
+
+    /// `out = 𝓝(y)` in Fourier space (dealiased).
+    pub(crate) fn nonlinear(
+        &mut self,
+        y: &[Complex64],
+        out: &mut [Complex64],
+    ) -> Result<(), KdvError> {
+        self.nonlinear_unscaled(y, out)?;
+        let n = self.grid.points();
+        if let Op::Local { out_factor, .. } = &self.op {
+            for block in out.chunks_mut(n) {
+                for (z, f) in block.iter_mut().zip(out_factor) {
+                    *z *= f;
+                }
+            }
+        }
+        Ok(())
     }
 
     /// [`Grid::to_fourier`] of every block, with an FFT scratch.
@@ -304,8 +517,58 @@ impl Rhs {
         }
     }
 
-    /// `out = 𝓝(y)` in Fourier space (dealiased).
-    pub(crate) fn nonlinear(
+    /// Whether the flow's 𝓝 takes y itself as its only letter (a flow of (vt) whose words are
+    /// products of U/2, or of V_x, alone: t2): the step may then write its stages straight
+    /// into [`Rhs::input`] and call [`Rhs::nonlinear_from_input`], without a copy.
+    pub(crate) fn has_direct_input(&self) -> bool {
+        match &self.op {
+            Op::Local {
+                letter_factors,
+                terms,
+                ..
+            } => !terms.is_empty() && matches!(letter_factors[..], [Factor::Scalar(f)] if f == 1.0),
+            _ => false,
+        }
+    }
+
+    /// The buffer of the only letter (see [`Rhs::has_direct_input`]).
+    pub(crate) fn input(&mut self) -> &mut [Complex64] {
+        &mut self.letters[0]
+    }
+
+    /// [`Rhs::nonlinear_unscaled`] of the coefficients written into [`Rhs::input`] (which it
+    /// overwrites), where [`Rhs::has_direct_input`].
+    pub(crate) fn nonlinear_from_input(&mut self, out: &mut [Complex64]) {
+        self.local_from_letters(out);
+    }
+
+    /// The FFTs of the letters, their words and the FFT back into `out`, for the flows of
+    /// (vt); the letters' buffers hold their coefficients and are overwritten.
+    fn local_from_letters(&mut self, out: &mut [Complex64]) {
+        let (d, n) = (self.d, self.grid.points());
+        let Op::Local { terms, .. } = &self.op else {
+            return;
+        };
+        for buf in self.letters.iter_mut() {
+            self.grid.fft_with(false, buf, &mut self.scratch);
+        }
+        sum_words(
+            self.layout,
+            d,
+            n,
+            &self.letters,
+            terms,
+            &mut self.tmp,
+            &mut self.tmp2,
+            out,
+        );
+        self.grid.fft_with(true, out, &mut self.scratch);
+    }
+
+    /// `out = 𝓝(y)` in Fourier space, dealiased, but for the flows of (vt) without the factor
+    /// [`Rhs::stage_factor`]. For the flows of (vt) the values are not checked here (the step
+    /// checks its result).
+    pub(crate) fn nonlinear_unscaled(
         &mut self,
         y: &[Complex64],
         out: &mut [Complex64],
@@ -315,7 +578,6 @@ impl Rhs {
             Op::Local {
                 letter_factors,
                 terms,
-                out_factor,
                 ..
             } => {
                 if terms.is_empty() {
@@ -324,42 +586,9 @@ impl Rhs {
                 }
                 for (buf, f) in self.letters.iter_mut().zip(letter_factors) {
                     f.apply(n, y, buf);
-                    self.grid.fft_with(false, buf, &mut self.scratch);
                 }
-                out.fill(Complex64::new(0.0, 0.0));
-                for (word, c) in terms {
-                    match word[..] {
-                        [a] => {
-                            for (o, t) in out.iter_mut().zip(&self.letters[a]) {
-                                *o += t * *c;
-                            }
-                        }
-                        [a, b] => mul_points_acc(d, n, &self.letters[a], &self.letters[b], *c, out),
-                        [a, b, .., z] => {
-                            mul_points(d, n, &self.letters[a], &self.letters[b], &mut self.tmp);
-                            for &l in &word[2..word.len() - 1] {
-                                mul_points(d, n, &self.tmp, &self.letters[l], &mut self.tmp2);
-                                std::mem::swap(&mut self.tmp, &mut self.tmp2);
-                            }
-                            mul_points_acc(d, n, &self.tmp, &self.letters[z], *c, out);
-                        }
-                        [] => unreachable!("the flows have no constant term"),
-                    }
-                }
-                self.grid.fft_with(true, out, &mut self.scratch);
-                // normalise, differentiate, dealias; 0·x is ±0 exactly when x is finite
-                let mut bad = 0.0;
-                for block in out.chunks_mut(n) {
-                    for (z, f) in block.iter_mut().zip(out_factor) {
-                        *z *= f;
-                        bad += z.re * 0.0 + z.im * 0.0;
-                    }
-                }
-                return if bad == 0.0 {
-                    Ok(())
-                } else {
-                    Err(KdvError::BlowUp)
-                };
+                self.local_from_letters(out);
+                return Ok(());
             }
             Op::Commutator(c) => {
                 with_constant(d, n, y, c, 1.0, out);
@@ -374,8 +603,8 @@ impl Rhs {
                 self.grid.fft_with(false, v, &mut self.scratch);
                 self.grid.fft_with(false, vx, &mut self.scratch);
                 // W_x = [V, V_x]: its mean must commute with C for a periodic flow
-                mul_points(d, n, v, vx, &mut self.tmp);
-                mul_points(d, n, vx, v, &mut self.tmp2);
+                mul_points(Layout::Full, d, n, v, vx, 1.0, false, &mut self.tmp);
+                mul_points(Layout::Full, d, n, vx, v, 1.0, false, &mut self.tmp2);
                 for (a, b) in self.tmp.iter_mut().zip(&self.tmp2) {
                     *a -= b;
                 }
@@ -405,11 +634,11 @@ impl Rhs {
                 // acc = {V_x, C} − [V, [V, C]] + [W, C]
                 with_constant(d, n, vx, c, -1.0, &mut self.acc);
                 with_constant(d, n, v, c, 1.0, &mut self.tmp); // [V, C]
-                mul_points(d, n, v, &self.tmp, &mut self.tmp2);
+                mul_points(Layout::Full, d, n, v, &self.tmp, 1.0, false, &mut self.tmp2);
                 for (a, b) in self.acc.iter_mut().zip(&self.tmp2) {
                     *a -= b;
                 }
-                mul_points(d, n, &self.tmp, v, &mut self.tmp2);
+                mul_points(Layout::Full, d, n, &self.tmp, v, 1.0, false, &mut self.tmp2);
                 for (a, b) in self.acc.iter_mut().zip(&self.tmp2) {
                     *a += b;
                 }
@@ -502,7 +731,7 @@ mod tests {
                 }
             })
             .unwrap();
-            let mut rhs = Rhs::new(&grid, d, kind, &Flow::Hierarchy(k)).unwrap();
+            let mut rhs = Rhs::new(&grid, d, kind, &Flow::Hierarchy(k), false).unwrap();
             let mut out = vec![Complex64::new(0.0, 0.0); field.coefficients().len()];
             rhs.nonlinear(field.coefficients(), &mut out).unwrap();
             let want = reference(&field, k);
@@ -519,5 +748,85 @@ mod tests {
                 "{kind:?} t{k} d={d}: {err:e} of {scale:e}"
             );
         }
+    }
+
+    #[test]
+    fn half_layout_agrees_with_the_full_layout_on_real_fields() {
+        // the same 𝓝 through the FFTs of pairs of entries and products of real samples: another rounding
+        // of the same sums, as in the test above (a few hundred ulps of the largest
+        // coefficient for words of up to 4 letters, the derivatives up to order 4)
+        let grid = Grid::new(48, 3.0).unwrap();
+        let c = CMat::from_fn(3, 3, |i, j| Complex64::new(i as f64 - 0.5 * j as f64, 0.0));
+        let flows = [
+            (FieldKind::Potential, Flow::Hierarchy(2), 2),
+            (FieldKind::Potential, Flow::Hierarchy(3), 3),
+            (FieldKind::V, Flow::Hierarchy(4), 2),
+            (FieldKind::V, Flow::Commutator(c), 3),
+        ];
+        for (kind, flow, d) in flows {
+            // modes |m| ≤ 3 exactly, the others exactly zero (sampled data would carry a
+            // rounding tail that the derivatives of t4, up to D⁶, raise far above ε)
+            let mut hat = vec![Complex64::new(0.0, 0.0); d * d * 48];
+            for (e, block) in hat.chunks_mut(48).enumerate() {
+                for p in 0..=3usize {
+                    let (a, b) = ((e + 1) as f64, p as f64 + 0.5);
+                    let z = Complex64::new(
+                        0.3 * (a * b).cos(),
+                        if p == 0 { 0.0 } else { 0.2 * (a + b).sin() },
+                    );
+                    block[p] = z;
+                    block[(48 - p) % 48] = z.conj();
+                }
+            }
+            let field = PeriodicField::from_coefficients(grid.clone(), d, kind, hat, true).unwrap();
+            let size = field.coefficients().len();
+            let mut full = Rhs::new(&grid, d, kind, &flow, false).unwrap();
+            let mut half = Rhs::new(&grid, d, kind, &flow, true).unwrap();
+            let pairs = if matches!(flow, Flow::Hierarchy(_)) {
+                d * d.div_ceil(2)
+            } else {
+                d * d
+            };
+            assert_eq!((full.blocks, half.blocks), (d * d, pairs));
+            let mut want = vec![Complex64::new(0.0, 0.0); size];
+            full.nonlinear(field.coefficients(), &mut want).unwrap();
+            let mut y = vec![Complex64::new(0.0, 0.0); pairs * 48];
+            half.gather(field.coefficients(), &mut y);
+            let mut out = y.clone();
+            half.nonlinear(&y, &mut out).unwrap();
+            // the largest coefficient, read in either layout
+            let big = field.max_coefficient();
+            assert!((half.max_coefficient(&y, None) - big).abs() <= 1e-15 * big);
+            let zero = half.max_coefficient(&y, Some(&y));
+            assert_eq!(zero, 0.0);
+            let mut got = vec![Complex64::new(0.0, 0.0); size];
+            half.scatter(&out, &mut got);
+            let scale = want.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            let err = got
+                .iter()
+                .zip(&want)
+                .map(|(a, b)| (a - b).norm())
+                .fold(0.0, f64::max);
+            assert!(
+                scale > 0.1 && err <= 1e-13 * scale,
+                "{} d={d}: {err:e} of {scale:e}",
+                flow.name()
+            );
+        }
+    }
+
+    #[test]
+    fn only_the_flows_of_vt_take_the_paired_layout() {
+        let grid = Grid::new(16, 1.0).unwrap();
+        let c = CMat::from_fn(2, 2, |i, j| Complex64::new(0.0, (i + j) as f64));
+        assert!(!Flow::Commutator(c.clone()).keeps_real());
+        assert!(Flow::Hierarchy(3).keeps_real());
+        let rhs = Rhs::new(&grid, 2, FieldKind::V, &Flow::Commutator(c), true).unwrap();
+        assert_eq!(rhs.blocks, 4);
+        let c = CMat::identity(2, 2);
+        let rhs = Rhs::new(&grid, 2, FieldKind::V, &Flow::Nonlocal(c), true).unwrap();
+        assert_eq!(rhs.blocks, 4);
+        let rhs = Rhs::new(&grid, 3, FieldKind::V, &Flow::Hierarchy(2), true).unwrap();
+        assert_eq!(rhs.blocks, 6);
     }
 }

@@ -18,6 +18,7 @@ pub mod etdrk4;
 pub mod evolve;
 pub mod field;
 pub mod flow;
+mod kernels;
 pub mod novikov;
 pub mod symbolic;
 
@@ -92,6 +93,12 @@ pub enum KdvError {
         max = crate::limits::MAX_KDV_FLOW
     )]
     FlowOrder(usize),
+    /// A complex field given to a solver built for real ones.
+    #[error(
+        "the solver was built for real fields (it steps half the spectrum) and this field is \
+         complex: build the solver from a complex field"
+    )]
+    ComplexField,
     /// The nonlocal flow needs V, not only U.
     #[error(
         "the nonlocal flow V_t = {{V_x, C}} − [V, [V, C]] + [W, C] depends on V itself, not only on \
