@@ -133,8 +133,8 @@ pub struct KdvRun {
 /// For a real field and a flow that keeps it real ([`Flow::keeps_real`]) the solver is real
 /// ([`KdvSolver::is_real`]): for the flows of (vt) it steps the coefficients of a + ib for
 /// the pairs (a, b) of neighbouring entries of each row, with about half the FFTs of a complex
-/// field; for the commutator and nonlocal flows it makes the coefficients those of a real
-/// field after each step.
+/// field; for the commutator and nonlocal flows [`KdvSolver::run`] makes the coefficients
+/// those of a real field after each step.
 #[derive(Debug, Clone)]
 pub struct KdvSolver {
     rhs: Rhs,

@@ -138,8 +138,8 @@ impl Layout {
 }
 
 /// `out = c·(a·b)` (or `out += c·(a·b)` with `acc`), the pointwise matrix product of two
-/// fields of n points per block in `layout`, a product of blocks at a time (each a loop over
-/// the points that the compiler vectorises). In [`Layout::Rows`] the entry a_ik is real, the
+/// fields of n points per block in `layout`, a product of blocks at a time (a loop over the
+/// points; in [`Layout::Rows`] the AVX loop of [`kernels::row_pairs`]). In [`Layout::Rows`] the entry a_ik is real, the
 /// real or imaginary part of a block, and multiplies the pair (b_{k,2c}, b_{k,2c+1}) of
 /// block (k, c), which is the pair (i, 2c), (i, 2c + 1) of the product.
 #[allow(clippy::too_many_arguments)]

@@ -95,8 +95,8 @@ pub enum KdvError {
     FlowOrder(usize),
     /// A complex field given to a solver built for real ones.
     #[error(
-        "the solver was built for real fields (it steps half the spectrum) and this field is \
-         complex: build the solver from a complex field"
+        "the solver was built for real fields (it steps pairs of real entries as one complex \
+         function) and this field is complex: build the solver from a complex field"
     )]
     ComplexField,
     /// The nonlocal flow needs V, not only U.
