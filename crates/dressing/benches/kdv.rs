@@ -220,9 +220,10 @@ fn main() {
         let (mut solver, y0) = setup(d, n, true);
         let mut y = y0.clone();
         let t = Instant::now();
+        // as in time_step: from U(0), taken again every 1000 steps
         while t.elapsed().as_secs() < secs as u64 {
+            y.copy_from_slice(&y0);
             for _ in 0..1000 {
-                y.copy_from_slice(&y0);
                 solver.step(black_box(&mut y), H).expect("step");
             }
         }

@@ -794,6 +794,10 @@ mod tests {
             half.gather(field.coefficients(), &mut y);
             let mut out = y.clone();
             half.nonlinear(&y, &mut out).unwrap();
+            // the portable loops give the same bits as the AVX ones
+            let mut same = y.clone();
+            kernels::portable(|| half.nonlinear(&y, &mut same)).unwrap();
+            assert_eq!(out, same, "{} d={d}", flow.name());
             // the largest coefficient, read in either layout
             let big = field.max_coefficient();
             assert!((half.max_coefficient(&y, None) - big).abs() <= 1e-15 * big);

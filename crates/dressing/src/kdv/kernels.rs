@@ -5,9 +5,28 @@
 
 use num_complex::Complex64;
 
+#[cfg(test)]
+thread_local! {
+    /// Tests set this to run the portable loops on a processor with AVX (this thread only).
+    static PORTABLE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f` with the portable loops on this thread, whatever the processor has.
+#[cfg(test)]
+pub(crate) fn portable<R>(f: impl FnOnce() -> R) -> R {
+    PORTABLE.with(|p| p.set(true));
+    let r = f();
+    PORTABLE.with(|p| p.set(false));
+    r
+}
+
 /// Whether the AVX loops can run here (checked once, then cached by the standard library).
 #[inline(always)]
 fn avx() -> bool {
+    #[cfg(test)]
+    if PORTABLE.with(|p| p.get()) {
+        return false;
+    }
     #[cfg(target_arch = "x86_64")]
     {
         std::is_x86_feature_detected!("avx")
@@ -525,6 +544,11 @@ mod tests {
     /// the rounding of one sum and one halving, and the AVX loops give the portable bits.
     #[test]
     fn pairs_pack_and_unpack() {
+        pack_and_unpack();
+        portable(pack_and_unpack);
+    }
+
+    fn pack_and_unpack() {
         let mut rng = ChaCha8Rng::seed_from_u64(8);
         for n in [16usize, 18, 64] {
             // the coefficients of two real functions
@@ -568,10 +592,15 @@ mod tests {
         }
     }
 
-    /// The kernels give the bits of the formulas written with num-complex (on a processor
-    /// with AVX this compares the AVX loops with them), for even and odd lengths.
+    /// The kernels give the bits of the formulas written with num-complex, for even and odd
+    /// lengths: the AVX loops (where the processor has AVX) and the portable ones.
     #[test]
     fn kernels_agree_bit_for_bit_with_the_formulas() {
+        kernels_against_formulas();
+        portable(kernels_against_formulas);
+    }
+
+    fn kernels_against_formulas() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for n in [1usize, 2, 7, 64] {
             let v: Vec<Vec<Complex64>> = (0..9).map(|_| random(&mut rng, n)).collect();
